@@ -243,7 +243,8 @@ int main(int argc, char** argv) {
       double acc_my = 0, vmax = 0;
       std::int64_t acc_n = 0, frame = 0;
       sim.initialize();
-      const double e0_total = sim.energy().total();
+      const EnergyLedger e0 = sim.energy();
+      const double e0_total = e0.total();
       cli::Stopwatch clock;
       for (std::int64_t s = 1; s <= steps; ++s) {
         sim.step(dt);
@@ -371,6 +372,16 @@ int main(int argc, char** argv) {
       j.set("max_particle_speed_m_s", vmax);
       j.set("max_speed_over_drift", vmax / v);
       j.set("energy_balance_error", balance);
+      j.set("energy_kinetic_j", e.kinetic());
+      j.set("energy_potential_change_j", e.potential - e0.potential);
+      j.set("energy_bond_elastic_j", e.bond_elastic);
+      j.set("energy_contact_elastic_j", e.contact_elastic);
+      j.set("energy_work_driven_j", e.work_driven);
+      j.set("energy_work_drag_j", e.work_body);
+      j.set("energy_dissipated_contact_viscous_j", e.dissipated_viscous);
+      j.set("energy_dissipated_friction_j", e.dissipated_friction);
+      j.set("energy_dissipated_damping_j", e.dissipated_damping);
+      j.set("energy_released_by_breaks_j", e.released_by_breaks);
       j.set("particles", static_cast<long long>(sim.particles().size()));
       j.set("bonds", static_cast<long long>(sim.bonds().size()));
       j.set("bonds_broken", static_cast<long long>(sim.cracks().size()));

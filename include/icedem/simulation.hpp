@@ -997,8 +997,11 @@ class Simulation {
               h;
       }
       if constexpr (!Body::conservative) {
-        if (p_.motion[static_cast<std::size_t>(i)] == Motion::free) {
-          // non-conservative body forces: their power (drag)
+        if (p_.motion[static_cast<std::size_t>(i)] != Motion::fixed) {
+          // non-conservative body forces: their power (drag), on driven particles too: the
+          // agent's work above includes holding them against their drag, which the water
+          // dissipates (leaving them out overstated the work in by the drag on the driven
+          // edge: 4 % of the turnover of a drifting sheet)
           Vec3<S> f = Vec3<S>::Zero(), t = Vec3<S>::Zero();
           if constexpr (requires { body_.apply_nonconservative(body_state(i), f, t); })
             body_.apply_nonconservative(body_state(i), f, t);

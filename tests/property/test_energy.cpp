@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <icedem/core/random.hpp>
 #include <icedem/simulation.hpp>
+#include <icedem/water.hpp>
 
 using namespace icedem;
 
@@ -103,4 +104,42 @@ TEST_CASE("the energy ledger balances with damping, friction, gravity and a movi
   // 1 % of the energy turned over (dissipated + |work in|)
   const double turnover = e.dissipated() + std::abs(e.work_in());
   CHECK(std::abs(e.total() - e0.total()) < 0.01 * turnover);
+}
+
+TEST_CASE("the ledger balances for a bonded chain towed through water by a driven sphere",
+          "[property][energy]") {
+  // Ten bonded spheres float at their equilibrium height; the first is driven along x at
+  // 0.5 m/s and tows the rest against the water's drag. The driver's work goes into kinetic and
+  // elastic energy and into the water (drag, on the driven sphere as well as on the towed ones:
+  // leaving the driven sphere's drag out of the books once overstated the work in by its share).
+  using Bond = ParallelBond<double, NeverBreak<double>>;
+  using Sim = Simulation<double, NoContact<double>, Bond, NoBroadphase, Water<double>>;
+  const double r = 0.05, rho = 900;
+  const double z = sphere_floating_height(r, rho, 1025.0);
+  ParticleStore<double> ps;
+  for (int i = 0; i < 10; ++i) ps.add({2 * r * i, 0, z}, r, rho);
+  ps.set_driven(0, Vec3<double>(0.5, 0, 0));
+  ParallelBondParams bp;
+  bp.bond_modulus = 1e8;
+  Sim sim(std::move(ps), {}, Bond(bp, NeverBreak<double>{}), {}, make_water<double>({}));
+  sim.bond_touching();
+  sim.options().track_energy = true;
+  sim.initialize();
+  const auto e0 = sim.energy();
+  const double dt = 0.2 * sim.timestep_limit().dt_crit;
+  const auto n = static_cast<long>(std::ceil(1.0 / dt));
+  for (long k = 0; k < n; ++k) sim.step(dt);
+  const auto e = sim.energy();
+  INFO("work driven " << e.work_driven << " J, drag " << e.work_body << " J, kinetic "
+                      << e.kinetic() << " J, bond " << e.bond_elastic << " J, potential change "
+                      << e.potential - e0.potential << " J");
+  REQUIRE(e.work_driven > 0);
+  REQUIRE(e.work_body < 0);
+  // the chain has nearly reached the tow speed: most of the driver's work went into the water
+  REQUIRE(-e.work_body > 0.5 * e.work_driven);
+  // trapezoidal boundary work and the integrator agree to O(dt^2): with dt = 0.2 dt_crit the
+  // books close to far better than 1e-3 of the energy turned over (gross flows in and out;
+  // the drag alone is about 3 % of it per driven sphere in a chain of ten)
+  const double turnover = e.work_driven + std::abs(e.work_body);
+  CHECK(std::abs(e.total() - e0.total()) < 1e-3 * turnover);
 }
