@@ -446,6 +446,9 @@ def cmd_inverse(a, runner):
         targets.append(a.target_modulus)
     targets = np.array(targets, float)
     hist = []
+    # the bending beam's depth: the level-ice thickness the parameters are for (a sheet of
+    # thickness h holds h / d spheres through its depth, and sigma_f depends on that count)
+    bend_extra = {"depth": a.bending_depth} if a.bending_depth else {}
 
     base = base_opts()
     base["particle-diameter"] = d
@@ -460,7 +463,7 @@ def cmd_inverse(a, runner):
         o["bond-shear-strength"] = float(x[1])
         if use_e:
             o["bond-modulus"] = float(x[2])
-        sb = runner.run("bending", o)
+        sb = runner.run("bending", dict(o, **bend_extra))
         sc = runner.run("compression", o)
         y = [sb["flexural_strength_pa"], sc["compressive_strength_pa"]]
         if use_e:
@@ -532,6 +535,8 @@ def cmd_inverse(a, runner):
         "target_compressive_strength_pa": a.target_compressive,
         "calibration_iterations": it,
     }
+    if a.bending_depth:
+        params["calibration_bending_depth_m"] = a.bending_depth
     if use_e:
         params["target_youngs_modulus_pa"] = a.target_modulus
     ppath = os.path.join(out, "params.json")
@@ -539,7 +544,7 @@ def cmd_inverse(a, runner):
 
     # verify: both examples with --params params.json, nothing else but the run options
     print("verify with --params %s" % ppath, flush=True)
-    vb = runner.run("bending", {}, params_file=ppath)
+    vb = runner.run("bending", dict(bend_extra), params_file=ppath)
     vc = runner.run("compression", {}, params_file=ppath)
     params["flexural_strength_pa"] = vb["flexural_strength_pa"]
     params["compressive_strength_pa"] = vc["compressive_strength_pa"]
@@ -606,6 +611,9 @@ def main():
     inv.add_argument("--target-modulus", type=float, default=None, help="compression Young's modulus [Pa]; calibrates E_b too")
     inv.add_argument("--particle-diameter", type=float, default=0.05,
                      help="particle size [m] (default 0.05: the lab specimens hold 5 particles across the beam depth)")
+    inv.add_argument("--bending-depth", type=float, default=None,
+                     help="depth of the bending beam [m] (default: the example's, 0.25 m); "
+                          "use the ice thickness the parameters are for")
     inv.add_argument("--stiffness-ratio", type=float, default=None)
     inv.add_argument("--bond-friction", type=float, default=None)
     inv.add_argument("--friction", type=float, default=None)

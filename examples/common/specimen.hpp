@@ -61,6 +61,8 @@ inline void add_lab_options(Options& o) {
         "stop when the load has dropped below this fraction of the peak, in (0, 1)");
   o.add("csv-every", "10", "write a CSV row every N steps (>= 1)");
   o.flag("no-plot", "do not run plot.py (no PNG)");
+  o.flag("unbreakable",
+         "bonds never break (elastic checks): both bond strengths set to the largest double");
 }
 
 /// Everything read from the common and lab options, validated.
@@ -76,7 +78,7 @@ struct Settings {
   fs::path out;
   long long vtk_every = 0, csv_every = 10;
   std::string params;
-  bool quiet = false, no_plot = false;
+  bool quiet = false, no_plot = false, unbreakable = false;
   double damping = 0.7, platen_friction = 0.1, stop_fraction = 0.5;
 
   /// Axial stiffness of an intact bond between two nominal spheres, K_n = pi E_b lambda^2 R / 2.
@@ -125,6 +127,7 @@ inline Settings read_settings(Options& o) {
   s.stop_fraction = o.in_range("stop-fraction", 0, 1, true, true);
   s.csv_every = o.integer("csv-every", 1, std::numeric_limits<long long>::max());
   s.no_plot = o.flag_value("no-plot");
+  s.unbreakable = o.flag_value("unbreakable");
   return s;
 }
 
@@ -187,6 +190,8 @@ inline Sim make_simulation(const Settings& s, const pack::Packing<double>& pk) {
   mc.tensile_strength = s.tensile_strength;
   mc.shear_strength = s.shear_strength;
   mc.friction = s.bond_friction;
+  if (s.unbreakable)  // a finite stress never exceeds it: no bond breaks, nothing is clamped
+    mc.tensile_strength = mc.shear_strength = std::numeric_limits<double>::max();
   Sim sim(std::move(ps), particle_contact(s), Bond(bp, MohrCoulomb<double>(mc)), CellList{},
           NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{}, SimulationOptions{});
   if (sim.bond_touching() == 0)
@@ -353,6 +358,7 @@ inline void put_settings(Json& j, const Settings& s, const StepChoice& dt) {
   j.set("stiffness_ratio", s.stiffness_ratio);
   j.set("bond_radius_multiplier", s.bond_radius);
   j.set("bond_tensile_strength_pa", s.tensile_strength);
+  j.set("unbreakable", s.unbreakable);
   j.set("bond_shear_strength_pa", s.shear_strength);
   j.set("bond_friction", s.bond_friction);
   j.set("strength_cov", s.strength_cov);

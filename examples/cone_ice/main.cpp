@@ -11,11 +11,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <icedem/ice_load.hpp>
 #include <icedem/icedem.hpp>
 #include <icedem/iso19906.hpp>
 #include <icedem/water.hpp>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "common/cli.hpp"
@@ -89,7 +91,20 @@ int main(int argc, char** argv) {
     o.add("particle-diameter", "0.1",
           "particle diameter d [m] (h / d spheres through the thickness)");
     if (!o.parse(argc, argv)) return 0;
-    if (!o.str("params").empty()) o.apply_params_file(o.str("params"));
+    // Bond parameters: calibrated by default (examples/calibrate, docs/calibration.md) for this
+    // scene's ice thickness and particle size: sigma_f = 0.6 MPa, sigma_c = 2.0 MPa with a beam
+    // of the sheet's own depth (2 spheres of 0.1 m through 0.2 m). --params none: the built-in
+    // option defaults instead.
+    std::string params_file = o.str("params");
+    if (params_file.empty())
+      params_file = (fs::path(ICEDEM_EXAMPLE_DIR) / ".." / ".." / "docs" / "calibration" / "cone" /
+                     "h0.2_d0.1" / "params.json")
+                        .lexically_normal()
+                        .string();
+    if (params_file == "none")
+      params_file.clear();
+    else
+      o.apply_params_file(params_file);
 
     const double alpha_deg = o.in_range("cone-angle", 0, 90, true, true);
     const double D = o.positive("waterline-diameter");
@@ -105,6 +120,23 @@ int main(int argc, char** argv) {
       throw cli::UsageError(
           "--ice-thickness = " + o.str("ice-thickness") +
           ": thinner than one particle (--particle-diameter = " + o.str("particle-diameter") + ")");
+    if (!params_file.empty() && !o.flag_value("quiet")) {
+      // calibrated strengths hold for the particle size and sheet depth they were fitted at
+      std::ifstream pin(params_file);
+      std::stringstream pss;
+      pss << pin.rdbuf();
+      const auto kv = cli::Json::parse_flat(pss.str(), "--params " + params_file);
+      auto num_of = [&](const char* key) {
+        const auto it = kv.find(key);
+        return it == kv.end() ? 0.0 : std::strtod(it->second.c_str(), nullptr);
+      };
+      const double cd = num_of("particle-diameter"), ch = num_of("calibration_bending_depth_m");
+      if ((cd > 0 && std::abs(cd - d) > 1e-6 * d) || (ch > 0 && std::abs(ch - h) > 1e-6 * h))
+        std::cerr << "cone_ice: note: the bond parameters in " << params_file
+                  << " were calibrated for d = " << cd << " m, h = " << ch
+                  << " m; this run has d = " << d << " m, h = " << h
+                  << " m (calibrate for it: docs/calibration.md)\n";
+    }
     const double v = o.positive("ice-speed");
     const double T = o.positive("duration");
     const double rho_i = o.positive("density");
@@ -404,6 +436,7 @@ int main(int argc, char** argv) {
       j.set("threads", max_threads());
       j.set("contact_coordination", so.contact_coordination);
       j.set("damping", damping);
+      j.set("params_file", params_file);
       if (!o.flag_value("no-plot"))
         cli::plot(
             fs::path(ICEDEM_EXAMPLE_DIR) / "plot.py",

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -243,4 +244,46 @@ TEST_CASE("lab examples refuse bad input with status 2 and one line", "[regressi
   const Result h = run("three_point_bending", {"--help"}, "help");
   CHECK(h.rc == 0);
   CHECK(h.out.find("--loading-speed") != std::string::npos);
+}
+
+TEST_CASE("three_point_bending with unbreakable bonds: mid-span stiffness = beam theory",
+          "[regression][examples][elastic]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  // A beam of span 1 m, 0.2 x 0.2 m, simple cubic, d = 0.05 m (4 spheres through the depth),
+  // bonds that cannot break, loaded at 0.02 m/s (quasi-static: local damping, the ramp) to
+  // 1.5 mm of mid-span deflection; the slope is fitted over 20-50 % of the final load.
+  const fs::path out = work_dir() / "three_point_bending_elastic";
+  fs::remove_all(out);
+  const Result r = run("three_point_bending",
+                       {"--unbreakable", "--span", "1.0", "--width", "0.2", "--depth", "0.2",
+                        "--loading-speed", "0.02", "--max-deflection", "0.0015", "--threads", "1",
+                        "--quiet", "--no-plot", "--out", out.string()},
+                       "tpb_elastic");
+  const auto j = check_summary(r, out, {"elastic_slope_n_m", "elastic_slope_fit_r2"});
+  CHECK(number(j, "bonds_broken") == 0);
+  CHECK(number(j, "elastic_slope_fit_r2") > 0.999);
+  const double L = number(j, "span_m"), b = number(j, "width_m"), h = number(j, "depth_m");
+  const double Eb = number(j, "bond_modulus_pa"), kappa = number(j, "stiffness_ratio");
+  // The simple-cubic lattice as a continuum (cell 2R, one bond per face, bond axial and shear
+  // stiffness K_n = k_n A, K_s = K_n / kappa with k_n = E_b / 2R, A = pi R^2):
+  //   Young's modulus along a lattice axis  E = K_n / (2R) = pi / 4 E_b  (the bar test of the
+  //   bond issue measures it to 1e-6);
+  //   shear modulus  G = K_s / (4R) = E / (2 kappa): in pure shear gamma the spheres do not
+  //   turn (symmetry), each bond slides by gamma R and carries K_s gamma R on a face of 4R^2.
+  // Timoshenko beam, central load: delta / F = L^3 / (48 E I) + L / (4 kappa_s G A), kappa_s = 5/6.
+  const double E = std::numbers::pi / 4 * Eb, G = E / (2 * kappa);
+  const double I = b * h * h * h / 12, A = b * h, kappa_s = 5.0 / 6.0;
+  const double k_beam = 1 / (L * L * L / (48 * E * I) + L / (4 * kappa_s * G * A));
+  const double k = number(j, "elastic_slope_n_m");
+  INFO("measured k = " << k << " N/m, Timoshenko with the lattice's E and G: " << k_beam
+                       << " N/m (Euler-Bernoulli alone: " << 48 * E * I / (L * L * L) << ")");
+  // 5 % (the issue's bound; measured +2.4 %): continuum beam theory for a 4-layer lattice leaves
+  // out the bonds' own bending stiffness (k_n I per bond, ~1/n^2 of the section's) and uses the
+  // isotropic kappa_s = 5/6 for an anisotropic section; the shear term is 19 % of the compliance
+  // here, so dropping it (Euler-Bernoulli) misses by more than the tolerance.
+  CHECK(k == Approx(k_beam).epsilon(0.05));
+  CHECK(std::abs(k / (48 * E * I / (L * L * L)) - 1) > 0.05);
 }
