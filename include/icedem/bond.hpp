@@ -161,6 +161,10 @@ struct ParallelBondParams {
   bool tensile_uses_abs_normal = false;   ///< the seed's literal |F_n| (see physics.md 1)
   bool keep_compression_contact = false;  ///< a compression-only contact acts beside the bond
   double bond_gap_tolerance = 0.01;  ///< pairs farther apart than (r_a + r_b)(1 + tol) are refused
+  /// Pairs closer than (r_a + r_b)(1 - max_bond_overlap) are refused (docs/stability.md): a
+  /// bond holds its initial overlap, and when it breaks the contact takes over the whole
+  /// overlap at once (k_n delta^2 / 2 released in a step: an explosion).
+  double max_bond_overlap = 0.05;
   StrengthScatter scatter{};
   void validate() const {
     if (kn_per_area == 0)
@@ -175,6 +179,8 @@ struct ParallelBondParams {
     require(
         std::isfinite(bond_gap_tolerance) && bond_gap_tolerance >= 0 && bond_gap_tolerance < 0.5,
         "bond gap tolerance", bond_gap_tolerance, "in [0, 0.5)");
+    require(std::isfinite(max_bond_overlap) && max_bond_overlap >= 0 && max_bond_overlap < 1,
+            "bond max_bond_overlap", max_bond_overlap, "in [0, 1)");
     scatter.validate();
   }
 };

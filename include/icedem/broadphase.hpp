@@ -113,13 +113,25 @@ class CellList {
     const Vec3<S> hi = x.rowwise().maxCoeff();
     double h = 2.0 * static_cast<double>(r.maxCoeff()) + static_cast<double>(skin);
     const double limit = std::max(8.0 * n, 4096.0);
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(static_cast<double>(hi[k]) - static_cast<double>(lo[k])) ||
+          !std::isfinite(h) || !(h > 0))
+        throw SimulationError("cell list: particles span " +
+                              std::to_string(static_cast<double>(hi[k]) -
+                                             static_cast<double>(lo[k])) +
+                              " m with a cell of " + std::to_string(h) +
+                              " m: the domain cannot be binned");
     for (;;) {
-      double cells = 1;
+      // count in double first: an extent of many cells must not overflow the integer dims
+      double cells = 1, dk[3];
       for (int k = 0; k < 3; ++k) {
-        dim_[k] = static_cast<std::int64_t>(std::floor(static_cast<double>(hi[k] - lo[k]) / h)) + 1;
-        cells *= static_cast<double>(dim_[k]);
+        dk[k] = std::floor((static_cast<double>(hi[k]) - static_cast<double>(lo[k])) / h) + 1;
+        cells *= dk[k];
       }
-      if (cells <= limit) break;
+      if (cells <= limit) {
+        for (int k = 0; k < 3; ++k) dim_[k] = static_cast<std::int64_t>(dk[k]);
+        break;
+      }
       h *= 1.5;
     }
     h_ = h;

@@ -133,7 +133,7 @@ struct LinearContact {
   struct params {
     S kn = 1e8;                ///< normal stiffness [N/m]
     S ks = 4e7;                ///< tangential stiffness [N/m]
-    S friction = 0.3;          ///< Coulomb coefficient [-]
+    S friction = S(0.3);       ///< Coulomb coefficient [-]
     S restitution = 1;         ///< normal coefficient of restitution in (0, 1]
     S tangential_damping = 0;  ///< tangential damping ratio [-] (0: none)
     bool allow_attraction = false;
@@ -192,11 +192,11 @@ struct LinearContact {
 template <class S = double>
 struct HertzMindlin {
   struct params {
-    S youngs_modulus = 1e9;  ///< [Pa]
-    S poisson_ratio = 0.3;   ///< [-]
-    S friction = 0.3;        ///< [-]
-    S restitution = 1;       ///< (0, 1]
-    S guard_velocity = 5;    ///< impact speed the time-step guard must cover [m/s]
+    S youngs_modulus = 1e9;    ///< [Pa]
+    S poisson_ratio = S(0.3);  ///< [-]
+    S friction = S(0.3);       ///< [-]
+    S restitution = 1;         ///< (0, 1]
+    S guard_velocity = 5;      ///< impact speed the time-step guard must cover [m/s]
   };
   params p;
   S e_star = 0, g_star = 0, beta = 0;

@@ -117,6 +117,11 @@ class ParticleStore {
     inv_inertia[i] = S(1) / inertia(i);
   }
 
+  /// The id the next added particle gets when none is given.
+  [[nodiscard]] id_t next_id() const noexcept { return next_id_; }
+  /// Restores the id counter (checkpoint restart): later particles continue from it.
+  void set_next_id(id_t n) noexcept { next_id_ = n; }
+
   /// Turns on orientation quaternions (identity for existing particles).
   void enable_orientation() {
     orient_ = true;

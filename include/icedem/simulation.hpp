@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -26,6 +27,7 @@
 #include "damping.hpp"
 #include "energy.hpp"
 #include "integrators.hpp"
+#include "io/checkpoint.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
 #include "structure.hpp"
@@ -41,7 +43,16 @@ struct SimulationOptions {
   double skin = -1;              ///< Verlet skin [m]; < 0: 0.2 r_max; 0: rebuild every step
   bool track_energy = false;     ///< keep the energy ledger's running sums (costs a little)
   bool check_finite = true;      ///< non-finite watchdog after every step
+  /// Write a checkpoint every this many steps (0: never) to checkpoint_path, atomically, after
+  /// the step has passed the watchdog: the file on disk is always the last good state.
+  std::int64_t checkpoint_every = 0;
+  std::string checkpoint_path;  ///< file the periodic checkpoint replaces
   void validate() const {
+    require(checkpoint_every >= 0, "checkpoint_every", static_cast<double>(checkpoint_every),
+            ">= 0");
+    if (checkpoint_every > 0 && checkpoint_path.empty())
+      throw InputError("checkpoint_path is empty: a path is needed when checkpoint_every = " +
+                       std::to_string(checkpoint_every));
     require(std::isfinite(timestep_safety) && timestep_safety > 0 && timestep_safety <= 1,
             "timestep_safety", timestep_safety, "in (0, 1]");
     require(contact_coordination >= 1 && contact_coordination <= 64, "contact_coordination",
@@ -258,7 +269,7 @@ class Simulation {
         if (opt_.track_energy) accumulate_boundary_work(dt, 1.0);
         time_ += static_cast<double>(dt);
         ++step_;
-        if (opt_.check_finite) watchdog("integration");
+        end_of_step();
         return;
       }
     }
@@ -276,7 +287,7 @@ class Simulation {
     ledger_.dissipated_damping -= r1.damping_work + r2.damping_work;
     time_ += static_cast<double>(dt);
     ++step_;
-    if (opt_.check_finite) watchdog("integration");
+    end_of_step();
   }
 
   /// Runs n steps, calling observe(*this) after each (return false from a bool observer to stop).
@@ -338,6 +349,467 @@ class Simulation {
     return h;
   }
 
+  // ---------------------------------------------------------------- checkpoint and restart
+  /// The complete state between two steps as checkpoint bytes (format: docs/checkpoint.md):
+  /// time and step count, every particle field, every bond array (loads, reference lengths,
+  /// strength scales, flags), the neighbour list with the tangential history of every contact
+  /// and the positions it was built at, the structures' motion, candidates and histories, the
+  /// crack log and the energy ledger's running sums. The configuration (policies, their
+  /// parameters, the structures' shapes and laws, the options) is code, not data: the restart
+  /// builds the same Simulation and then loads the state into it.
+  [[nodiscard]] std::string checkpoint_bytes() const {
+    io::ckpt::Writer w(static_cast<std::uint32_t>(sizeof(S)));
+    const auto n = static_cast<std::size_t>(p_.size());
+    w.begin("META");
+    w.value<std::uint8_t>(bonded);
+    w.value<std::uint8_t>(contacts_on);
+    w.string(Integrator::name);
+    w.value(time_);
+    w.value(step_);
+    w.value(rebuilds_);
+    w.value(ncontacts_);
+    w.value<std::uint8_t>(initialized_);
+    w.value<std::uint8_t>(need_rebuild_);
+    w.value(skin_for(p_.radius));
+    w.value(contact_elastic_);
+    w.value(struct_elastic_);
+    const double led[7] = {ledger_.work_driven,        ledger_.work_structures,
+                           ledger_.work_body,          ledger_.dissipated_damping,
+                           ledger_.dissipated_viscous, ledger_.dissipated_friction,
+                           ledger_.released_by_breaks};
+    w.array(led, 7);
+    w.end();
+
+    w.begin("PART");
+    w.value(static_cast<std::uint64_t>(n));
+    for (const Mat3X<S>* m : {&p_.x, &p_.v, &p_.omega, &p_.f, &p_.torque})
+      w.array(m->data(), static_cast<std::size_t>(m->size()));
+    for (const ArrayX<S>* a : {&p_.radius, &p_.mass, &p_.inv_mass, &p_.inv_inertia})
+      w.array(a->data(), static_cast<std::size_t>(a->size()));
+    w.array(p_.id);
+    std::vector<std::uint8_t> motion(n);
+    for (std::size_t i = 0; i < n; ++i) motion[i] = static_cast<std::uint8_t>(p_.motion[i]);
+    w.array(motion);
+    w.value<std::uint8_t>(p_.has_orientation());
+    std::vector<S> q;
+    q.reserve(4 * p_.orientation.size());
+    for (const auto& o : p_.orientation)
+      for (int k = 0; k < 4; ++k) q.push_back(o.coeffs()[k]);
+    w.array(q);
+    w.value(p_.next_id());
+    w.end();
+
+    w.begin("BOND");
+    if constexpr (bonded) {
+      w.value(static_cast<std::uint64_t>(bs_.size()));
+      w.array(bs_.a);
+      w.array(bs_.b);
+      for (const ArrayX<S>* a : {&bs_.L0, &bs_.rbar, &bs_.knbar, &bs_.ksbar, &bs_.fn, &bs_.mt,
+                                 &bs_.scale_n, &bs_.scale_s})
+        w.array(a->data(), static_cast<std::size_t>(a->size()));
+      for (const Mat3X<S>* m : {&bs_.fs, &bs_.mb, &bs_.n_prev})
+        w.array(m->data(), static_cast<std::size_t>(m->size()));
+      w.array(bs_.intact);
+    } else {
+      w.value(std::uint64_t{0});
+    }
+    w.end();
+
+    w.begin("NBRS");
+    w.array(x_build_.data(), static_cast<std::size_t>(x_build_.size()));
+    w.array(nl_.offset);
+    w.array(nl_.nbr);
+    w.array(hist_.data(), static_cast<std::size_t>(hist_.size()));
+    w.array(act_e_);
+    std::vector<index_t> bp;
+    for (const auto& b : broken_pairs_) bp.insert(bp.end(), {b.i, b.j, b.entry});
+    w.array(bp);
+    w.end();
+
+    w.begin("STRU");
+    w.value(static_cast<std::uint64_t>(st_.size()));
+    for (const auto& s : st_) {
+      w.string(s.name);
+      for (const Vec3<S>* v : {&s.velocity, &s.displacement, &s.reference, &s.force, &s.moment,
+                               &s.displacement_at_build})
+        w.array(v->data(), 3);
+      w.value(s.contacts);
+      w.array(s.candidates);
+      w.array(s.history.data(), static_cast<std::size_t>(s.history.size()));
+    }
+    w.end();
+
+    w.begin("CRAK");
+    w.value(static_cast<std::uint64_t>(cracks_.size()));
+    for (const auto& e : cracks_.events()) {
+      w.value(e.time);
+      w.value(e.step);
+      w.value(e.id_a);
+      w.value(e.id_b);
+      w.array(e.position.data(), 3);
+      w.value(static_cast<std::uint8_t>(e.mode));
+      w.value(static_cast<std::uint8_t>(e.term));
+      w.value(e.ratio);
+      w.value(e.energy);
+    }
+    w.end();
+    return w.finish();
+  }
+
+  /// Writes checkpoint_bytes() to path atomically (a temporary file renamed over the target:
+  /// the previous checkpoint survives until the new one is complete).
+  void save_checkpoint(const std::filesystem::path& path) const {
+    io::write_atomic(path, checkpoint_bytes());
+  }
+
+  /// Replaces the state with a checkpoint's (see checkpoint_bytes). The run then continues
+  /// bitwise identically to one that never stopped. The file is read, checked (lengths,
+  /// checksums, every index and count against the state it describes) and only then applied:
+  /// on any FormatError the simulation is left unchanged.
+  void load_checkpoint(const std::filesystem::path& path) {
+    restore_checkpoint(io::ckpt::read_file(path), path.string());
+  }
+
+  /// load_checkpoint from bytes in memory; `source` names them in error messages.
+  void restore_checkpoint(std::string bytes, const std::string& source = "<memory>") {
+    io::ckpt::Reader rd(std::move(bytes), source, static_cast<std::uint32_t>(sizeof(S)));
+    constexpr std::uint64_t any = std::numeric_limits<std::uint64_t>::max();
+    constexpr std::uint64_t max_index =
+        static_cast<std::uint64_t>(std::numeric_limits<index_t>::max());  // counts must fit index_t
+    // ---- META
+    io::ckpt::Section m = rd.next("META");
+    const auto b_on = m.value<std::uint8_t>("bonded flag");
+    const auto c_on = m.value<std::uint8_t>("contacts flag");
+    if (b_on != static_cast<std::uint8_t>(bonded) || c_on != static_cast<std::uint8_t>(contacts_on))
+      m.fail("policies",
+             std::string("bonds ") + (bonded ? "on" : "off") + ", contacts " +
+                 (contacts_on ? "on" : "off") + " (this simulation)",
+             std::string("bonds ") + (b_on ? "on" : "off") + ", contacts " + (c_on ? "on" : "off"));
+    const std::string integ = m.string("integrator name", 64);
+    if (integ != Integrator::name)
+      m.fail("integrator", std::string(Integrator::name), "'" + integ + "'");
+    const auto t = m.value<double>("time");
+    const auto stp = m.value<std::int64_t>("step count");
+    const auto reb = m.value<std::int64_t>("rebuild count");
+    const auto nct = m.value<index_t>("active contacts");
+    const auto init = m.value<std::uint8_t>("initialized flag");
+    const auto need = m.value<std::uint8_t>("rebuild flag");
+    const auto skin = m.value<S>("skin");
+    const auto cel = m.value<double>("contact elastic energy");
+    const auto sel = m.value<double>("structure elastic energy");
+    double led[7];
+    m.exact("energy ledger", led, 7);
+    m.expect_end();
+    if (!std::isfinite(t) || t < 0) m.fail("time", "finite and >= 0", detail::fmt_value(t));
+    if (stp < 0 || reb < 0 || nct < 0 || init > 1 || need > 1)
+      m.fail("counters and flags", "step, rebuilds, contacts >= 0 and flags 0 or 1",
+             std::to_string(stp) + ", " + std::to_string(reb) + ", " + std::to_string(nct) + ", " +
+                 std::to_string(init) + ", " + std::to_string(need));
+    if (!std::isfinite(cel) || !std::isfinite(sel))
+      m.fail("elastic energies", "finite", detail::fmt_value(cel) + ", " + detail::fmt_value(sel));
+    for (double v : led)
+      if (!std::isfinite(v)) m.fail("energy ledger", "finite sums", detail::fmt_value(v));
+
+    // ---- PART
+    io::ckpt::Section ps = rd.next("PART");
+    const auto nn = ps.value<std::uint64_t>("particle count");
+    if (nn > max_index)
+      ps.fail("particle count", "at most " + std::to_string(max_index), std::to_string(nn));
+    const auto n = static_cast<std::size_t>(nn);
+    ParticleStore<S> np;
+    for (Mat3X<S>* f : {&np.x, &np.v, &np.omega, &np.f, &np.torque})
+      read_mat(ps, "particle field", *f, n);
+    for (ArrayX<S>* a : {&np.radius, &np.mass, &np.inv_mass, &np.inv_inertia})
+      read_arr(ps, "particle field", *a, n);
+    np.id = read_vec<id_t>(ps, "particle ids", n);
+    const auto motion = read_vec<std::uint8_t>(ps, "motion flags", n);
+    const auto orient = ps.value<std::uint8_t>("orientation flag");
+    const auto q = ps.vector<S>("orientations", any);
+    const auto next_id = ps.value<id_t>("next id");
+    ps.expect_end();
+    if (orient > 1 || q.size() != (orient ? 4 * n : 0))
+      ps.fail("orientations", orient ? std::to_string(4 * n) + " scalars" : "none (flag 0)",
+              std::to_string(q.size()) + " scalars, flag " + std::to_string(orient));
+    if (!finite_all(np.x) || !finite_all(np.v) || !finite_all(np.omega) || !finite_all(np.f) ||
+        !finite_all(np.torque) || !finite_all(np.inv_mass) || !finite_all(np.inv_inertia) ||
+        !std::all_of(q.begin(), q.end(), [](S v) { return std::isfinite(v); }))
+      ps.fail("particle state", "finite values", "a NaN or Inf");
+    if (n > 0 &&
+        (!(np.radius > S(0)).all() || !(np.mass > S(0)).all() || !finite_all(np.radius) ||
+         !finite_all(np.mass) || (np.inv_mass < S(0)).any() || (np.inv_inertia < S(0)).any()))
+      ps.fail("radius and mass", "finite and > 0 (inverses >= 0)", "a non-physical value");
+    np.motion.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (motion[i] > 2)
+        ps.fail("motion flag of particle " + std::to_string(i), "0, 1 or 2",
+                std::to_string(motion[i]));
+      np.motion[i] = static_cast<Motion>(motion[i]);
+    }
+    {
+      std::vector<id_t> ids = np.id;
+      std::sort(ids.begin(), ids.end());
+      if (n > 0 && ids.front() < 0) ps.fail("particle ids", ">= 0", std::to_string(ids.front()));
+      const auto d = std::adjacent_find(ids.begin(), ids.end());
+      if (d != ids.end())
+        ps.fail("particle ids", "unique ids", "id " + std::to_string(*d) + " twice");
+      if (n > 0 && next_id <= ids.back())
+        ps.fail("next id", "> " + std::to_string(ids.back()), std::to_string(next_id));
+    }
+    if (orient) {
+      np.enable_orientation();
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 4; ++k)
+          np.orientation[i].coeffs()[k] = q[4 * i + static_cast<std::size_t>(k)];
+    }
+    np.set_next_id(std::max<id_t>(next_id, 0));
+
+    // ---- BOND
+    io::ckpt::Section bsec = rd.next("BOND");
+    [[maybe_unused]] std::conditional_t<bonded, BondStore<S>, NoBondStore> nb;
+    const auto mm = bsec.value<std::uint64_t>("bond count");
+    if (mm > max_index)
+      bsec.fail("bond count", "at most " + std::to_string(max_index), std::to_string(mm));
+    if constexpr (bonded) {
+      const auto mb = static_cast<std::size_t>(mm);
+      nb.a = read_vec<index_t>(bsec, "bond ends a", mb);
+      nb.b = read_vec<index_t>(bsec, "bond ends b", mb);
+      for (ArrayX<S>* a : {&nb.L0, &nb.rbar, &nb.knbar, &nb.ksbar, &nb.fn, &nb.mt})
+        read_arr(bsec, "bond field", *a, mb);
+      for (ArrayX<S>* a : {&nb.scale_n, &nb.scale_s}) {
+        const std::size_t c = bsec.count("strength scales", sizeof(S), any);
+        if (c != 0 && c != mb)
+          bsec.fail("strength scales", "0 or " + std::to_string(mb), std::to_string(c));
+        a->resize(static_cast<Eigen::Index>(c));
+        bsec.array("strength scales", a->data(), c);
+      }
+      for (Mat3X<S>* f : {&nb.fs, &nb.mb, &nb.n_prev}) read_mat(bsec, "bond field", *f, mb);
+      nb.intact = read_vec<std::uint8_t>(bsec, "bond intact flags", mb);
+      if (nb.scale_n.size() != nb.scale_s.size())
+        bsec.fail("strength scales", "equal lengths",
+                  std::to_string(nb.scale_n.size()) + " and " + std::to_string(nb.scale_s.size()));
+      std::vector<std::uint64_t> keys(mb);
+      for (std::size_t k = 0; k < mb; ++k) {
+        const index_t a = nb.a[k], b = nb.b[k];
+        if (a < 0 || b <= a || static_cast<std::size_t>(b) >= n)
+          bsec.fail("bond " + std::to_string(k), "ends 0 <= a < b < " + std::to_string(n),
+                    "(" + std::to_string(a) + ", " + std::to_string(b) + ")");
+        if (nb.intact[k] > 1)
+          bsec.fail("intact flag of bond " + std::to_string(k), "0 or 1",
+                    std::to_string(nb.intact[k]));
+        keys[k] = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+                  static_cast<std::uint32_t>(b);
+      }
+      std::sort(keys.begin(), keys.end());
+      if (std::adjacent_find(keys.begin(), keys.end()) != keys.end())
+        bsec.fail("bonds", "distinct pairs", "a duplicate bond");
+      if (mb > 0 && (!(nb.L0 > S(0)).all() || !(nb.rbar > S(0)).all() || !(nb.knbar > S(0)).all() ||
+                     !(nb.ksbar > S(0)).all() || !finite_all(nb.L0) || !finite_all(nb.rbar) ||
+                     !finite_all(nb.knbar) || !finite_all(nb.ksbar) || !finite_all(nb.fn) ||
+                     !finite_all(nb.mt) || !finite_all(nb.fs) || !finite_all(nb.mb) ||
+                     !finite_all(nb.n_prev) || !finite_all(nb.scale_n) || !finite_all(nb.scale_s)))
+        bsec.fail("bond state", "finite values (lengths, radii, stiffnesses > 0)",
+                  "a non-finite or non-physical value");
+      check_degree(bsec, n, nb.a, nb.b, "bonds");
+    } else {
+      if (mm != 0) bsec.fail("bond count", "0 (no bond policy)", std::to_string(mm));
+    }
+    bsec.expect_end();
+
+    // ---- NBRS
+    io::ckpt::Section ns = rd.next("NBRS");
+    Mat3X<S> xb;
+    {
+      const std::size_t c = ns.count("build positions", sizeof(S), any);
+      if (c != 0 && c != 3 * n)
+        ns.fail("build positions", "0 or " + std::to_string(3 * n), std::to_string(c));
+      xb.resize(3, static_cast<Eigen::Index>(c / 3));
+      ns.array("build positions", xb.data(), c);
+      if (!finite_all(xb)) ns.fail("build positions", "finite values", "a NaN or Inf");
+    }
+    NeighborList nl;
+    nl.offset = ns.vector<index_t>("neighbour offsets", any);
+    nl.nbr = ns.vector<index_t>("neighbours", any);
+    Mat3X<S> hist;
+    {
+      const std::size_t c = ns.count("contact histories", sizeof(S), any);
+      if (c != 3 * nl.nbr.size())
+        ns.fail("contact histories", std::to_string(3 * nl.nbr.size()) + " scalars",
+                std::to_string(c));
+      hist.resize(3, static_cast<Eigen::Index>(nl.nbr.size()));
+      ns.array("contact histories", hist.data(), c);
+      if (!finite_all(hist)) ns.fail("contact histories", "finite values", "a NaN or Inf");
+    }
+    const auto act = ns.vector<index_t>("active entries", any);
+    const auto bp = ns.vector<index_t>("broken pairs", any);
+    ns.expect_end();
+    const bool empty_list = nl.offset.size() == 1 && nl.offset[0] == 0 && nl.nbr.empty();
+    if (!empty_list) {
+      if (nl.offset.size() != n + 1 || nl.offset[0] != 0 ||
+          static_cast<std::size_t>(nl.offset.back()) != nl.nbr.size())
+        ns.fail("neighbour offsets",
+                std::to_string(n + 1) + " offsets from 0 to " + std::to_string(nl.nbr.size()),
+                std::to_string(nl.offset.size()) + " offsets");
+      for (std::size_t i = 0; i < n; ++i) {
+        const index_t b0 = nl.offset[i], b1 = nl.offset[i + 1];
+        if (b1 < b0 || b0 < 0)
+          ns.fail("neighbour offsets", "non-decreasing", "a decrease at row " + std::to_string(i));
+        for (index_t e = b0; e < b1; ++e) {
+          const index_t j = nl.nbr[static_cast<std::size_t>(e)];
+          const index_t lo =
+              e > b0 ? nl.nbr[static_cast<std::size_t>(e) - 1] : static_cast<index_t>(i);
+          if (j <= lo || static_cast<std::size_t>(j) >= n)
+            ns.fail("neighbours of row " + std::to_string(i),
+                    "increasing partners in (" + std::to_string(i) + ", " + std::to_string(n) + ")",
+                    std::to_string(j));
+        }
+      }
+    }
+    if (!contacts_on && !empty_list) ns.fail("neighbour list", "none (no contacts)", "a list");
+    if (xb.cols() == 0 && !empty_list) ns.fail("build positions", "present with a list", "none");
+    std::vector<index_t> row(nl.nbr.size());
+    if (!empty_list)
+      for (std::size_t i = 0; i < n; ++i)
+        for (index_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e)
+          row[static_cast<std::size_t>(e)] = static_cast<index_t>(i);
+    std::vector<index_t> au, av;
+    for (std::size_t k = 0; k < act.size(); ++k) {
+      const index_t e = act[k];
+      if (e < 0 || static_cast<std::size_t>(e) >= nl.nbr.size() || (k > 0 && e <= act[k - 1]))
+        ns.fail("active entries", "increasing entries below " + std::to_string(nl.nbr.size()),
+                std::to_string(e));
+      au.push_back(row[static_cast<std::size_t>(e)]);
+      av.push_back(nl.nbr[static_cast<std::size_t>(e)]);
+    }
+    check_degree(ns, n, au, av, "contacts");
+    if (bp.size() % 3 != 0)
+      ns.fail("broken pairs", "triples", std::to_string(bp.size()) + " indices");
+    std::vector<BrokenPair> broken;
+    for (std::size_t k = 0; k < bp.size(); k += 3) {
+      const index_t e = bp[k + 2];
+      if (e < 0 || static_cast<std::size_t>(e) >= nl.nbr.size() ||
+          row[static_cast<std::size_t>(e)] != bp[k] ||
+          nl.nbr[static_cast<std::size_t>(e)] != bp[k + 1])
+        ns.fail("broken pair " + std::to_string(k / 3), "an entry of the neighbour list",
+                "(" + std::to_string(bp[k]) + ", " + std::to_string(bp[k + 1]) + ") at entry " +
+                    std::to_string(e));
+      broken.push_back({bp[k], bp[k + 1], e});
+    }
+
+    // ---- STRU
+    io::ckpt::Section ss = rd.next("STRU");
+    const auto nst = ss.value<std::uint64_t>("structure count");
+    if (nst != st_.size())
+      ss.fail("structure count", std::to_string(st_.size()) + " (this simulation's)",
+              std::to_string(nst));
+    struct StructState {
+      Vec3<S> v[6];
+      index_t contacts;
+      std::vector<index_t> cand;
+      Mat3X<S> hist;
+    };
+    std::vector<StructState> sst(st_.size());
+    for (std::size_t k = 0; k < st_.size(); ++k) {
+      const std::string nm = ss.string("structure name", 4096);
+      if (nm != st_[k].name)
+        ss.fail("structure " + std::to_string(k) + " name", "'" + st_[k].name + "'",
+                "'" + nm + "'");
+      auto& z = sst[k];
+      for (auto& v : z.v) {
+        ss.exact("structure motion", v.data(), 3);
+        if (!v.allFinite()) ss.fail("structure motion", "finite values", "a NaN or Inf");
+      }
+      z.contacts = ss.value<index_t>("structure contacts");
+      z.cand = ss.vector<index_t>("structure candidates", n);
+      for (std::size_t c = 0; c < z.cand.size(); ++c)
+        if (z.cand[c] < 0 || static_cast<std::size_t>(z.cand[c]) >= n ||
+            (c > 0 && z.cand[c] <= z.cand[c - 1]))
+          ss.fail("structure candidates", "increasing indices below " + std::to_string(n),
+                  std::to_string(z.cand[c]));
+      const std::size_t c = ss.count("structure histories", sizeof(S), any);
+      if (c != 3 * z.cand.size())
+        ss.fail("structure histories", std::to_string(3 * z.cand.size()) + " scalars",
+                std::to_string(c));
+      z.hist.resize(3, static_cast<Eigen::Index>(z.cand.size()));
+      ss.array("structure histories", z.hist.data(), c);
+      if (!finite_all(z.hist)) ss.fail("structure histories", "finite values", "a NaN or Inf");
+    }
+    ss.expect_end();
+
+    // ---- CRAK
+    io::ckpt::Section cs = rd.next("CRAK");
+    constexpr std::size_t event_bytes = 8 * 4 + 3 * 8 + 2 + 2 * 8;
+    const std::size_t nc = cs.count("crack events", event_bytes, any);
+    CrackLog log;
+    for (std::size_t k = 0; k < nc; ++k) {
+      CrackEvent e{};
+      e.time = cs.value<double>("crack time");
+      e.step = cs.value<std::int64_t>("crack step");
+      e.id_a = cs.value<id_t>("crack id a");
+      e.id_b = cs.value<id_t>("crack id b");
+      cs.exact("crack position", e.position.data(), 3);
+      const auto mode = cs.value<std::uint8_t>("crack mode");
+      const auto term = cs.value<std::uint8_t>("crack term");
+      if (mode > 2 || term > 4)
+        cs.fail("crack " + std::to_string(k), "mode <= 2 and term <= 4",
+                std::to_string(mode) + " and " + std::to_string(term));
+      e.mode = static_cast<BreakMode>(mode);
+      e.term = static_cast<BreakTerm>(term);
+      e.ratio = cs.value<double>("crack ratio");
+      e.energy = cs.value<double>("crack energy");
+      log.add(e);
+    }
+    cs.expect_end();
+    rd.finish();
+
+    // the configuration must be the one the checkpoint was written by
+    if (skin_for(np.radius) != skin)
+      throw FormatError("checkpoint " + source + ": Verlet skin " +
+                        detail::fmt_value(static_cast<double>(skin)) +
+                        " m differs from this simulation's " +
+                        detail::fmt_value(static_cast<double>(skin_for(np.radius))) +
+                        " m (options().skin must be the same)");
+
+    // ---- commit (nothing below throws)
+    p_ = std::move(np);
+    if constexpr (bonded) bs_ = std::move(nb);
+    cracks_ = std::move(log);
+    time_ = t, step_ = stp, rebuilds_ = reb, ncontacts_ = nct;
+    initialized_ = init != 0, need_rebuild_ = need != 0;
+    contact_elastic_ = cel, struct_elastic_ = sel;
+    ledger_ = EnergyLedger{};
+    ledger_.work_driven = led[0], ledger_.work_structures = led[1], ledger_.work_body = led[2];
+    ledger_.dissipated_damping = led[3], ledger_.dissipated_viscous = led[4];
+    ledger_.dissipated_friction = led[5], ledger_.released_by_breaks = led[6];
+    x_build_ = std::move(xb);
+    nl_ = std::move(nl);
+    hist_ = std::move(hist);
+    row_ = std::move(row);
+    act_e_ = act;
+    act_u_ = std::move(au);
+    act_v_ = std::move(av);
+    broken_pairs_ = std::move(broken);
+    old_nl_ = NeighborList{};
+    old_hist_.resize(3, 0);
+    for (std::size_t k = 0; k < st_.size(); ++k) {
+      auto& s = st_[k];
+      auto& z = sst[k];
+      s.velocity = z.v[0], s.displacement = z.v[1], s.reference = z.v[2];
+      s.force = z.v[3], s.moment = z.v[4], s.displacement_at_build = z.v[5];
+      s.contacts = z.contacts;
+      s.candidates = std::move(z.cand);
+      s.history = std::move(z.hist);
+      s.buf_force.setZero(3, static_cast<Eigen::Index>(s.candidates.size()));
+      s.buf_point.setZero(3, static_cast<Eigen::Index>(s.candidates.size()));
+    }
+    pending_.assign(static_cast<std::size_t>(p_.size() > 0 ? bs_.size() : 0), 0);
+    pending_count_ = 0;
+    bulk_ = false;
+    guard_dt_ = -1;
+    dirty_ = true;
+    prepare_topology();  // bond adjacency and colouring: a function of the bond list alone
+    color_pairs(p_.size(), act_u_, act_v_, ccolor_offset_, corder_, mask_, colors_);
+  }
+
   /// Loads of the current configuration without advancing (dt = 0: no incremental change).
   void initialize() {
     prepare_topology();
@@ -348,6 +820,55 @@ class Simulation {
 
  private:
   // ---------------------------------------------------------------- helpers
+  /// Watchdog, then the periodic checkpoint (only a state that passed the watchdog is saved).
+  void end_of_step() {
+    if (opt_.check_finite) watchdog("integration");
+    if (opt_.checkpoint_every > 0 && step_ % opt_.checkpoint_every == 0) {
+      save_checkpoint(opt_.checkpoint_path);
+      last_checkpoint_step_ = step_;
+    }
+  }
+  [[nodiscard]] S skin_for(const ArrayX<S>& radius) const {
+    return opt_.skin >= 0 ? static_cast<S>(opt_.skin)
+                          : (radius.size() > 0 ? S(0.2) * radius.maxCoeff() : S(0));
+  }
+  template <class M>
+  static bool finite_all(const M& m) {
+    return m.size() == 0 || m.allFinite();
+  }
+  static void read_mat(io::ckpt::Section& sec, const char* what, Mat3X<S>& m, std::size_t cols) {
+    const std::size_t c = sec.count(what, sizeof(S), std::numeric_limits<std::uint64_t>::max());
+    if (c != 3 * cols) sec.fail(what, std::to_string(3 * cols) + " scalars", std::to_string(c));
+    m.resize(3, static_cast<Eigen::Index>(cols));
+    sec.array(what, m.data(), c);
+  }
+  static void read_arr(io::ckpt::Section& sec, const char* what, ArrayX<S>& a, std::size_t n) {
+    const std::size_t c = sec.count(what, sizeof(S), std::numeric_limits<std::uint64_t>::max());
+    if (c != n) sec.fail(what, std::to_string(n) + " scalars", std::to_string(c));
+    a.resize(static_cast<Eigen::Index>(n));
+    sec.array(what, a.data(), c);
+  }
+  template <class T>
+  static std::vector<T> read_vec(io::ckpt::Section& sec, const char* what, std::size_t n) {
+    const std::size_t c = sec.count(what, sizeof(T), std::numeric_limits<std::uint64_t>::max());
+    if (c != n) sec.fail(what, std::to_string(n) + " elements", std::to_string(c));
+    std::vector<T> v(n);
+    sec.array(what, v.data(), c);
+    return v;
+  }
+  /// The greedy colouring needs at most deg(u) + deg(v) - 1 colours per pair: refuse what it
+  /// cannot colour (256) before anything is committed.
+  static void check_degree(io::ckpt::Section& sec, std::size_t n, const std::vector<index_t>& u,
+                           const std::vector<index_t>& v, const char* what) {
+    std::vector<index_t> deg(n, 0);
+    for (std::size_t k = 0; k < u.size(); ++k)
+      ++deg[static_cast<std::size_t>(u[k])], ++deg[static_cast<std::size_t>(v[k])];
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const index_t d =
+          deg[static_cast<std::size_t>(u[k])] + deg[static_cast<std::size_t>(v[k])] - 1;
+      if (d > 256) sec.fail(what, "at most 256 colours per pair", std::to_string(d) + " partners");
+    }
+  }
   [[nodiscard]] BodyState<S> body_state(index_t i) const {
     return {p_.x.col(i), p_.v.col(i), p_.omega.col(i), p_.radius[i], p_.mass[i], i};
   }
@@ -478,17 +999,29 @@ class Simulation {
       const Vec3<S> d = p_.x.col(j) - p_.x.col(i);
       const S L = d.norm();
       const S ri = p_.radius[i], rj = p_.radius[j];
-      if (static_cast<double>(L) >
-          static_cast<double>(ri + rj) * (1.0 + bond_.p.bond_gap_tolerance)) {
+      const bool far = static_cast<double>(L) >
+                       static_cast<double>(ri + rj) * (1.0 + bond_.p.bond_gap_tolerance);
+      const bool deep =
+          static_cast<double>(L) < static_cast<double>(ri + rj) * (1.0 - bond_.p.max_bond_overlap);
+      if (far || deep) {
         bs_.a.resize(static_cast<std::size_t>(old));
         bs_.b.resize(static_cast<std::size_t>(old));
         bs_.intact.resize(static_cast<std::size_t>(old));
         finish_resize(old);
-        throw InputError("bond between particles " +
-                         std::to_string(p_.id[static_cast<std::size_t>(i)]) + " and " +
-                         std::to_string(p_.id[static_cast<std::size_t>(j)]) + ": gap " +
-                         detail::fmt_value(static_cast<double>(L - ri - rj)) +
-                         " m exceeds the bond gap tolerance (the spheres do not touch)");
+        const std::string pair = "bond between particles " +
+                                 std::to_string(p_.id[static_cast<std::size_t>(i)]) + " and " +
+                                 std::to_string(p_.id[static_cast<std::size_t>(j)]) + ": ";
+        if (far)
+          throw InputError(pair + "gap " + detail::fmt_value(static_cast<double>(L - ri - rj)) +
+                           " m exceeds the bond gap tolerance (the spheres do not touch)");
+        const double ov = static_cast<double>(ri + rj - L);
+        std::ostringstream os;
+        os.precision(3);
+        os << pair << "overlap " << ov << " m = " << 100 * ov / static_cast<double>(ri + rj)
+           << " % of r_a + r_b exceeds max_bond_overlap = " << bond_.p.max_bond_overlap
+           << " (the contact would release the whole overlap when the bond breaks); reduce the "
+              "packing jitter or raise max_bond_overlap";
+        throw InputError(os.str());
       }
       bs_.L0[k] = L;
       bs_.rbar[k] = bond_.bond_radius(ri, rj);
@@ -550,8 +1083,7 @@ class Simulation {
         }
       }
     }
-    skin_ =
-        opt_.skin >= 0 ? static_cast<S>(opt_.skin) : (n > 0 ? S(0.2) * p_.radius.maxCoeff() : S(0));
+    skin_ = skin_for(p_.radius);
   }
 
   // ---------------------------------------------------------------- broadphase
@@ -1019,9 +1551,20 @@ class Simulation {
     const Mat3X<S>& a = loads ? p_.f : p_.x;
     const Mat3X<S>& b = loads ? p_.torque : p_.v;
     if (a.allFinite() && b.allFinite() && (loads || p_.omega.allFinite())) return;
-    for (index_t i = 0; i < p_.size(); ++i) {
-      if (a.col(i).allFinite() && b.col(i).allFinite() && (loads || p_.omega.col(i).allFinite()))
-        continue;
+    auto bad = [&](index_t i) {
+      return !a.col(i).allFinite() || !b.col(i).allFinite() ||
+             (!loads && !p_.omega.col(i).allFinite());
+    };
+    auto bad_state = [&](index_t i) {
+      return !p_.x.col(i).allFinite() || !p_.v.col(i).allFinite() || !p_.omega.col(i).allFinite();
+    };
+    // a non-finite load spreads to the partners of its source within the stage: name the
+    // particle whose own state is non-finite when there is one
+    index_t first = -1;
+    for (index_t i = 0; i < p_.size() && first < 0; ++i)
+      if (bad(i) && (!loads || bad_state(i))) first = i;
+    for (index_t i = first < 0 ? 0 : first; i < p_.size(); ++i) {
+      if (!bad(i)) continue;
       std::ostringstream os;
       os << "non-finite " << (loads ? "load" : "state") << " at step " << step_ + (loads ? 1 : 0)
          << " (t = " << time_ << " s) in stage '" << stage << "': particle id "
@@ -1037,6 +1580,9 @@ class Simulation {
           }
         }
       }
+      if (last_checkpoint_step_ >= 0)
+        os << "; last good checkpoint: " << opt_.checkpoint_path << " (step "
+           << last_checkpoint_step_ << ")";
       throw SimulationError(os.str());
     }
   }
@@ -1066,7 +1612,7 @@ class Simulation {
   index_t pending_count_ = 0, ncontacts_ = 0;
   S skin_ = 0;
   double time_ = 0, guard_dt_ = -1, contact_elastic_ = 0, struct_elastic_ = 0;
-  std::int64_t step_ = 0, rebuilds_ = 0;
+  std::int64_t step_ = 0, rebuilds_ = 0, last_checkpoint_step_ = -1;
   bool dirty_ = true, need_rebuild_ = true, initialized_ = false, bulk_ = false;
 };
 
