@@ -17,6 +17,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/checkpointing.hpp"
 #include "common/cli.hpp"
 #include "common/plate_scene.hpp"
 
@@ -42,6 +43,7 @@ int run(int argc, char** argv) {
   o.add("threads", "0", "OpenMP threads; 0: OpenMP's default");
   o.add("out", "out/benchmark_plate", "output directory (summary.json)");
   o.flag("quiet", "no progress on stderr");
+  icedem::cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
 
   icedem::plate::Spec spec;
@@ -58,6 +60,8 @@ int run(int argc, char** argv) {
 
   icedem::cli::Stopwatch setup_clock;
   auto sim = icedem::plate::make(spec);
+  // --restart: the run continues from the checkpoint's step up to --steps in all
+  const long long start = icedem::cli::apply_checkpointing(o, sim, out);
   sim.check_timestep(spec.dt);  // throws SimulationError (exit 1) if dt is above the stable limit
   sim.initialize();
   const double setup_s = setup_clock.seconds();
@@ -70,7 +74,7 @@ int run(int argc, char** argv) {
 
   const long long every = steps >= 10 ? steps / 10 : 1;
   icedem::cli::Stopwatch clock;
-  for (long long k = 0; k < steps; ++k) {
+  for (long long k = start; k < steps; ++k) {
     sim.step(spec.dt);
     if (!quiet && (k + 1) % every == 0)
       std::cerr << "  step " << (k + 1) << "/" << steps << ": " << clock.seconds() << " s, "
@@ -84,7 +88,9 @@ int run(int argc, char** argv) {
   j.set("particles", static_cast<long long>(n));
   j.set("steps", steps);
   j.set("wall_s", wall);
-  j.set("ns_per_particle_step", wall * 1e9 / (static_cast<double>(n) * static_cast<double>(steps)));
+  const double run_steps = static_cast<double>(std::max(1LL, steps - start));
+  j.set("ns_per_particle_step", wall * 1e9 / (static_cast<double>(n) * run_steps));
+  j.set("restart_step", start);
   j.set("bonds_broken", static_cast<long long>(broken));
   j.set("bonds", static_cast<long long>(bonds));
   j.set("contacts", static_cast<long long>(sim.active_contacts()));

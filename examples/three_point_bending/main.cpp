@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "common/checkpointing.hpp"
 #include "common/cli.hpp"
 #include "common/specimen.hpp"
 
@@ -71,6 +72,7 @@ int run(int argc, char** argv) {
         "stop at this load-roller travel if the post-peak drop has not come [m]");
   o.add("poisson-ratio", "0.3",
         "nu for the Timoshenko shear correction, G = E / (2 (1 + nu)), in [0, 0.5)");
+  cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
 
   const lab::Settings s = lab::read_settings(o);
@@ -200,6 +202,9 @@ int run(int argc, char** argv) {
         "lattice "
         "spacing along x avoids it)");
 
+  // --restart: the state of a checkpoint written by the same options (after the gauges, which
+  // refer to the initial positions); the loop goes on from its step
+  const std::int64_t start = cli::apply_checkpointing(o, sim, s.out);
   const index_t nparticles = sim.particles().size(), nbonds = sim.bonds().size();
   const double I = b * h * h * h / 12, A = b * h, kappa_s = 5.0 / 6.0;
   const double stress_per_n = 3 * L / (2 * b * h * h);
@@ -227,7 +232,7 @@ int run(int argc, char** argv) {
   std::string stop_reason = "max_deflection";
   const auto max_steps =
       static_cast<std::int64_t>(std::ceil((max_defl / v + 0.5 * ramp) / dt.dt)) + 1;
-  for (std::int64_t k = 0; k < max_steps; ++k) {
+  for (std::int64_t k = start; k < max_steps; ++k) {
     sim.structure(ip).velocity =
         Vec3<double>(0, 0, -v * lab::ramp_factor(sim.time() + 0.5 * dt.dt, ramp));
     sim.step(dt.dt);

@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "common/checkpointing.hpp"
 #include "common/cli.hpp"
 #include "common/specimen.hpp"
 
@@ -59,6 +60,7 @@ int run(int argc, char** argv) {
   o.add("ramp-time", "0.002",
         "the platen speed rises linearly from 0 over this time [s] (0: a sudden start)");
   o.add("max-strain", "0.01", "stop at this platen strain if the post-peak drop has not come [-]");
+  cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
 
   const lab::Settings s = lab::read_settings(o);
@@ -102,6 +104,9 @@ int run(int argc, char** argv) {
   };
   const double gauge0 = mean_z(gtop) - mean_z(gbot);
 
+  // --restart: the state of a checkpoint written by the same options (after the gauges, which
+  // refer to the initial positions); the loop goes on from its step
+  const std::int64_t start = cli::apply_checkpointing(o, sim, s.out);
   const index_t nparticles = sim.particles().size(), nbonds = sim.bonds().size();
   progress.say(std::to_string(nparticles) + " particles, " + std::to_string(nbonds) +
                " bonds, specimen " + Json::num(w) + " x " + Json::num(dp) + " x " + Json::num(h) +
@@ -129,7 +134,7 @@ int run(int argc, char** argv) {
   std::string stop_reason = "max_strain";
   const auto max_steps =
       static_cast<std::int64_t>(std::ceil((max_strain * h / v + 0.5 * ramp) / dt.dt)) + 1;
-  for (std::int64_t k = 0; k < max_steps; ++k) {
+  for (std::int64_t k = start; k < max_steps; ++k) {
     sim.structure(it).velocity =
         Vec3<double>(0, 0, -v * lab::ramp_factor(sim.time() + 0.5 * dt.dt, ramp));
     sim.step(dt.dt);
