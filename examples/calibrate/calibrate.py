@@ -64,6 +64,11 @@ SWEEPS = [
     ("bond_friction", "bond-friction", [0.1, 0.3, 0.5], ("compression", "bending")),
     ("friction", "friction", [0.0, 0.3, 0.6, 0.9], ("compression", "bending")),
     ("seed", "seed", [1, 2, 3], ("compression", "bending")),
+    # inter-particle friction in a heterogeneous specimen: per-bond strength scatter (normal,
+    # coefficient of variation 0.3) lets bonds break progressively before the peak, so contacts
+    # between broken neighbours carry load while the specimen still holds
+    ("friction_heterogeneous", "friction", [0.0, 0.3, 0.6, 0.9], ("compression", "bending"),
+     {"strength-cov": 0.3}),
 ]
 DEFAULT_SIZES = [3, 4, 5, 6]  # depth / d of the bending beam
 
@@ -301,16 +306,19 @@ def cmd_sweep(a, runner):
         write_csv(csv_path, CSV_FIELDS, rows)
         return s
 
-    for name, opt, values, tests in SWEEPS:
+    for entry in SWEEPS:
+        name, opt, values, tests = entry[:4]
+        fixed = entry[4] if len(entry) > 4 else {}
         if only and name not in only:
             continue
         print("sweep %s" % name, flush=True)
         for v in values:
             for t in tests:
                 o = base_opts()
+                o.update(fixed)
                 for k in (opt if isinstance(opt, tuple) else (opt,)):
                     o[k] = v
-                record(name, v, t, o)
+                record(name, v, t, o, " ".join("--%s %s" % kv for kv in sorted(fixed.items())))
 
     sizes = [float(x) for x in a.sizes.split(",")]
     if not only or "size" in only:
@@ -321,6 +329,13 @@ def cmd_sweep(a, runner):
                 o = base_opts()
                 o["particle-diameter"] = BENDING_DEPTH / n
                 record("depth_over_d", n, t, o)
+        # compression is cheaper per particle (fewer steps to the peak): finer sizes for it alone
+        for n in [float(x) for x in a.compression_sizes.split(",") if x]:
+            if n in sizes:
+                continue
+            o = base_opts()
+            o["particle-diameter"] = BENDING_DEPTH / n
+            record("depth_over_d", n, "compression", o)
 
     if not only or "quasistatic" in only:
         print("quasi-static check (half loading speed)", flush=True)
@@ -365,7 +380,7 @@ def analyse(out, rows):
 
     # relative spread of each factor (how much it moves each strength)
     spread = []
-    for name, _, _, _ in SWEEPS + [("depth_over_d", None, None, None), ("loading_speed_factor", None, None, None)]:
+    for name in [e[0] for e in SWEEPS] + ["depth_over_d", "loading_speed_factor"]:
         for t, key in (("compression", "sigma_c"), ("bending", "sigma_f"), ("compression", "modulus"), ("bending", "modulus")):
             rr = sel(name, t)
             if len(rr) < 2:
@@ -423,6 +438,7 @@ def analyse(out, rows):
         "stiffness_ratio": (r"stiffness ratio $\kappa = k_n / k_s$", 1.0, False, True, False),
         "bond_friction": (r"bond friction $\mu_b$", 1.0, False, False, False),
         "friction": (r"inter-particle friction $\mu$", 1.0, False, False, False),
+        "friction_heterogeneous": (r"inter-particle friction $\mu$ (bond strength scatter, CoV 0.3)", 1.0, False, False, False),
         "seed": ("seed", 1.0, False, False, False),
         "depth_over_d": ("bending depth / particle diameter  (compression width / d = 1.2x)", 1.0, False, False, True),
         "loading_speed_factor": ("loading speed / default speed", 1.0, False, False, False),
@@ -604,6 +620,8 @@ def main():
     sw.add_argument("--sizes", default=",".join(str(s) for s in DEFAULT_SIZES),
                     help="bending depth / particle diameter values (default 3,4,5,6)")
     sw.add_argument("--size-bending-only", action="store_true", help="size sweep: bending only")
+    sw.add_argument("--compression-sizes", default="",
+                    help="further depth / d values run for the compression test only (e.g. 10,12)")
     sw.add_argument("--only", default="", help="comma list of sweeps to run (names as in the CSV, plus size, quasistatic)")
     inv = sub.add_parser("inverse", help="calibrate the bond strengths to target strengths")
     inv.add_argument("--target-flexural", type=float, default=0.6e6)

@@ -61,6 +61,9 @@ inline void add_lab_options(Options& o) {
         "stop when the load has dropped below this fraction of the peak, in (0, 1)");
   o.add("csv-every", "10", "write a CSV row every N steps (>= 1)");
   o.flag("no-plot", "do not run plot.py (no PNG)");
+  o.flag("contact-beside-bond",
+         "a frictional contact acts beside every intact bond in compression (PFC's linear "
+         "parallel-bond formulation); default: contacts only between unbonded pairs");
   o.flag("unbreakable",
          "bonds never break (elastic checks): both bond strengths set to the largest double");
 }
@@ -78,7 +81,7 @@ struct Settings {
   fs::path out;
   long long vtk_every = 0, csv_every = 10;
   std::string params;
-  bool quiet = false, no_plot = false, unbreakable = false;
+  bool quiet = false, no_plot = false, unbreakable = false, contact_beside_bond = false;
   double damping = 0.7, platen_friction = 0.1, stop_fraction = 0.5;
 
   /// Axial stiffness of an intact bond between two nominal spheres, K_n = pi E_b lambda^2 R / 2.
@@ -128,6 +131,7 @@ inline Settings read_settings(Options& o) {
   s.csv_every = o.integer("csv-every", 1, std::numeric_limits<long long>::max());
   s.no_plot = o.flag_value("no-plot");
   s.unbreakable = o.flag_value("unbreakable");
+  s.contact_beside_bond = o.flag_value("contact-beside-bond");
   return s;
 }
 
@@ -185,6 +189,7 @@ inline Sim make_simulation(const Settings& s, const pack::Packing<double>& pk) {
   bp.stiffness_ratio = s.stiffness_ratio;
   bp.radius_multiplier = s.bond_radius;
   bp.bond_gap_tolerance = s.bond_gap_tolerance();
+  bp.keep_compression_contact = s.contact_beside_bond;
   if (s.strength_cov > 0) bp.scatter = {StrengthScatter::Kind::normal, s.strength_cov, s.seed};
   MohrCoulomb<double>::params mc;
   mc.tensile_strength = s.tensile_strength;
@@ -359,6 +364,7 @@ inline void put_settings(Json& j, const Settings& s, const StepChoice& dt) {
   j.set("bond_radius_multiplier", s.bond_radius);
   j.set("bond_tensile_strength_pa", s.tensile_strength);
   j.set("unbreakable", s.unbreakable);
+  j.set("contact_beside_bond", s.contact_beside_bond);
   j.set("bond_shear_strength_pa", s.shear_strength);
   j.set("bond_friction", s.bond_friction);
   j.set("strength_cov", s.strength_cov);
