@@ -118,6 +118,12 @@ int main(int argc, char** argv) {
                    "level ice against 2-4 cones (a jacket): per-leg loads and shadow factors "
                    "against an isolated cone under the same ice");
     scene::add_ice_options(o, "out/multi_leg");
+    // one sphere through the default 0.2 m ice (cone_ice: two). The ice needs (gap + 3 D) / v
+    // = 3.9 s to reach the second leg of the default jacket, so cone_ice's d = 0.1 m would take
+    // ~12 min for the two scenes; d = 0.2 m takes ~1.5 min and gives the isolated cone the same
+    // mean peak load as cone_ice's default (29.3 vs 28.5 kN). --particle-diameter 0.1 restores it.
+    o.add("particle-diameter", "0.2",
+          "particle diameter d [m] (h / d spheres through the thickness; cone_ice: 0.1)");
     o.add("legs", "2", "number of legs, 2-4 (square: 4, triangle: 3; given by the layout)");
     o.add("layout", "inline", "inline (along the drift), side (across it), square, triangle");
     o.add("spacing", "0", "centre-to-centre leg spacing [m], >= D; 0: 3 D");
@@ -126,7 +132,7 @@ int main(int argc, char** argv) {
           "-angle)");
     o.add("duration", "0",
           "simulated time [s]; 0: until the ice reaches the most downstream leg, + --window");
-    o.add("window", "1.5", "with --duration 0: time the last leg spends in the ice [s], > 0");
+    o.add("window", "3", "with --duration 0: time the last leg spends in the ice [s], > 0");
     o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D");
     o.add("sheet-width", "0",
           "sheet width across the drift [m]; 0: the legs' lateral extent + D + 2 clearance");
@@ -210,10 +216,6 @@ int main(int argc, char** argv) {
                             cli::Json::num((ymax - ymin) + D) + " m");
     const double y_centre = 0.5 * (ymin + ymax);
     const double x_front = legs[up].x - sc.r_contact() - sc.gap;
-    if (!sc.quiet)
-      std::cerr << "multi_leg: " << n << " legs, " << layout << ", spacing " << spacing
-                << " m, drift angle " << theta_deg << " deg; sheet " << Ls << " x " << W << " m, "
-                << T << " s\n";
 
     // the isolated run: what it depends on, to check a summary read back with --isolated-from
     std::ostringstream key;
@@ -272,6 +274,11 @@ int main(int argc, char** argv) {
       iso.events = static_cast<std::size_t>(summary_number(j, "isolated_peak_events", iso_from));
       iso.source = iso_from;
     }
+
+    if (!sc.quiet)
+      std::cerr << "multi_leg: " << n << " legs, " << layout << ", spacing " << spacing
+                << " m, drift angle " << theta_deg << " deg; sheet " << Ls << " x " << W << " m, "
+                << T << " s\n";
 
     return scene::with_damping(sc, [&](auto damping_policy) -> int {
       // ---------------------------------------------------------------- the jacket
