@@ -1,0 +1,247 @@
+// The multi_leg example on a tiny, short scene: per-leg CSVs and summary keys, the same state
+// hash (and loads) on 1 and 2 threads, the isolated cone read back with --isolated-from (and
+// refused for another sheet), and bad input exiting with status 2 and one line.
+//
+// The binary is looked up in ICEDEM_BIN_DIR (see test_examples_lab.cpp). Without it the cases
+// only warn.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../../examples/common/cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int rc = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path work_dir() {
+#ifdef ICEDEM_TEST_OUTPUT_DIR
+  fs::path d = fs::path(ICEDEM_TEST_OUTPUT_DIR) / "examples_multi_leg";
+#else
+  fs::path d = fs::temp_directory_path() / "icedem_examples_multi_leg";
+#endif
+  fs::create_directories(d);
+  return d;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
+  }
+  return q + "'";
+}
+
+#ifdef ICEDEM_BIN_DIR
+constexpr bool have_bin_dir = true;
+fs::path binary() { return fs::path(ICEDEM_BIN_DIR) / "multi_leg"; }
+#else
+constexpr bool have_bin_dir = false;
+fs::path binary() { return fs::path("multi_leg"); }
+#endif
+
+Result run(const std::vector<std::string>& args, const std::string& tag) {
+  const fs::path dir = work_dir();
+  const fs::path o = dir / (tag + ".stdout"), e = dir / (tag + ".stderr");
+  std::string cmd = quote(binary().string());
+  for (const auto& a : args) {
+    cmd += ' ';  // (not " " + quote(a): GCC 12 reports a false -Wrestrict there)
+    cmd += quote(a);
+  }
+  cmd += " > " + quote(o.string()) + " 2> " + quote(e.string()) + " < /dev/null";
+  const int st = std::system(cmd.c_str());
+  Result r;
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+std::string last_line(const std::string& s) {
+  std::string t = s;
+  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
+  const auto k = t.rfind('\n');
+  return k == std::string::npos ? t : t.substr(k + 1);
+}
+
+std::size_t count_lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  if (!s.empty() && s.back() != '\n') ++n;
+  return n;
+}
+
+std::map<std::string, std::string> summary(const Result& r, const fs::path& out) {
+  INFO("stderr: " << r.err);
+  REQUIRE(r.rc == 0);
+  const std::string line = last_line(r.out);
+  REQUIRE(!line.empty());
+  REQUIRE(line.front() == '{');
+  std::map<std::string, std::string> j;
+  REQUIRE_NOTHROW(j = icedem::cli::Json::parse_flat(line, "last stdout line"));
+  REQUIRE(fs::exists(out / "summary.json"));
+  CHECK(last_line(slurp(out / "summary.json")) == line);
+  return j;
+}
+
+/// A tiny jacket: D = 0.6 m cones, 0.1 m ice of 0.1 m spheres, the edge 2 cm from the first
+/// cone, 0.3 s (the ice reaches the first cone after 25 ms): ~200 spheres, ~13k steps.
+std::vector<std::string> tiny(const fs::path& out, const std::string& threads) {
+  return {"--waterline-diameter",
+          "0.6",
+          "--neck-diameter",
+          "0.2",
+          "--cone-depth",
+          "0.3",
+          "--leg-height",
+          "0.5",
+          "--ice-thickness",
+          "0.1",
+          "--particle-diameter",
+          "0.1",
+          "--gap",
+          "0.02",
+          "--duration",
+          "0.3",
+          "--spacing",
+          "0.9",
+          "--threads",
+          threads,
+          "--quiet",
+          "--no-plot",
+          "--out",
+          out.string()};
+}
+
+}  // namespace
+
+TEST_CASE("multi_leg: the same state hash on 1 and 2 threads", "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  REQUIRE(fs::exists(binary()));
+  std::map<std::string, std::string> j[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = work_dir() / ("threads_" + std::to_string(k + 1));
+    fs::remove_all(out);
+    auto args = tiny(out, std::to_string(k + 1));
+    args.push_back("--no-isolated");
+    j[k] = summary(run(args, "threads_" + std::to_string(k + 1)), out);
+    for (const char* key :
+         {"state_hash", "leg1_mean_force_x_n", "leg1_mean_peak_force_x_n", "leg2_mean_force_x_n",
+          "leg2_mean_peak_force_x_n", "leg1_shadow_factor", "leg2_shadow_factor",
+          "total_mean_force_x_n", "total_mean_peak_force_x_n", "particles", "steps"}) {
+      INFO("key " << key);
+      CHECK(j[k].count(key) == 1);
+    }
+    CHECK(fs::exists(out / "loads_leg1.csv"));
+    CHECK(fs::exists(out / "loads_leg2.csv"));
+    CHECK(count_lines(slurp(out / "loads_leg1.csv")) > 100);
+    CHECK(j[k]["isolated"] == "none");
+    CHECK(j[k]["leg1_shadow_factor"] == "null");
+  }
+  CHECK(j[0]["threads"] == "1");
+  CHECK(j[1]["threads"] == "2");
+  CHECK(j[0]["state_hash"].size() == 16);
+  CHECK(j[0]["state_hash"] == j[1]["state_hash"]);
+  CHECK(j[0]["leg1_peak_force_x_n"] == j[1]["leg1_peak_force_x_n"]);
+  CHECK(j[0]["bonds_broken"] == j[1]["bonds_broken"]);
+  CHECK(std::stod(j[0]["leg1_peak_force_x_n"]) > 0);  // the ice met the first cone
+}
+
+TEST_CASE("multi_leg: isolated cone in process and read back", "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path a = work_dir() / "iso_a", b = work_dir() / "iso_b", c = work_dir() / "iso_c";
+  for (const auto& p : {a, b, c}) fs::remove_all(p);
+  const auto ja = summary(run(tiny(a, "2"), "iso_a"), a);
+  CHECK(ja.at("isolated") == "computed");
+  CHECK(fs::exists(a / "loads_isolated.csv"));
+  CHECK(std::stod(ja.at("isolated_peak_force_x_n")) > 0);
+  // the upstream leg meets the same ice as the isolated cone until the ice reaches the second
+  auto args = tiny(b, "1");
+  args.insert(args.end(), {"--isolated-from", (a / "summary.json").string()});
+  const auto jb = summary(run(args, "iso_b"), b);
+  CHECK(jb.at("isolated_mean_force_x_n") == ja.at("isolated_mean_force_x_n"));
+  // (read back with 10 significant digits)
+  CHECK(std::stod(jb.at("leg1_shadow_factor")) ==
+        Approx(std::stod(ja.at("leg1_shadow_factor"))).epsilon(1e-8));
+  CHECK(jb.at("state_hash") == ja.at("state_hash"));
+  CHECK(!fs::exists(b / "loads_isolated.csv"));
+  // another sheet (seed) must not reuse it
+  args = tiny(c, "1");
+  args.insert(args.end(), {"--seed", "2", "--isolated-from", (a / "summary.json").string()});
+  const Result rc = run(args, "iso_c");
+  CHECK(rc.rc == 2);
+  CHECK(count_lines(rc.err) == 1);
+  CHECK(rc.err.find("--isolated-from") != std::string::npos);
+}
+
+TEST_CASE("multi_leg refuses bad input with status 2 and one line", "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  struct Bad {
+    std::vector<std::string> args;
+    const char* names;
+  };
+  const std::vector<Bad> cases = {
+      {{"--legs", "1"}, "--legs"},
+      {{"--legs", "5"}, "--legs"},
+      {{"--legs", "two"}, "--legs"},
+      {{"--layout", "zigzag"}, "--layout"},
+      {{"--layout", "square", "--legs", "3"}, "--legs"},
+      {{"--layout", "triangle", "--legs", "4"}, "--legs"},
+      {{"--spacing", "0.5"}, "--spacing"},  // < D = 1 m: the cones overlap
+      {{"--spacing", "nan"}, "--spacing"},
+      {{"--drift-angle", "NaN"}, "--drift-angle"},
+      {{"--drift-angle", "270"}, "--drift-angle"},
+      {{"--window", "0"}, "--window"},
+      {{"--edge-clearance", "0.1"}, "--edge-clearance"},
+      {{"--sheet-width", "1.5", "--layout", "side"}, "--sheet-width"},
+      {{"--isolated-from", "/nonexistent/summary.json"}, "--isolated-from"},
+      {{"--no-isolated", "--isolated-from", "x.json"}, "--isolated-from"},
+      {{"--no-such-option", "1"}, "--no-such-option"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    const fs::path out = work_dir() / ("bad_" + std::to_string(k));
+    fs::remove_all(out);
+    args.insert(args.end(), {"--out", out.string(), "--no-plot"});
+    const Result r = run(args, "bad_" + std::to_string(k++));
+    INFO(c.args.front() << ": stderr '" << r.err << "'");
+    CHECK(r.rc == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find(c.names) != std::string::npos);
+    CHECK(r.err.rfind("multi_leg: ", 0) == 0);
+    CHECK(r.out.empty());
+    CHECK(!fs::exists(out / "summary.json"));
+  }
+}
