@@ -308,13 +308,13 @@ class LoadRecorder {
   template <class Sim>
   void sample(const Sim& sim) {
     if (n_ == 0) return;
-    const double inv = 1.0 / static_cast<double>(n_);
+    const auto n = static_cast<double>(n_);  // (divided, not times 1 / n: as cone_ice did)
     t_.push_back(sim.time());
     for (std::size_t k = 0; k < ids_.size(); ++k) {
-      const Vec3<double> f = acc_[k].f * inv;
+      const Vec3<double> f = acc_[k].f / n;
       const auto& c = sim.structure(ids_[k]);
       if (csv_[k])
-        csv_[k]->row({sim.time(), f.x(), f.y(), f.z(), acc_[k].my * inv,
+        csv_[k]->row({sim.time(), f.x(), f.y(), f.z(), acc_[k].my / n,
                       static_cast<double>(c.contacts), static_cast<double>(sim.cracks().size())});
       series_[k].fx.push_back(f.x());
       series_[k].fy.push_back(f.y());
@@ -458,18 +458,17 @@ struct RunResult {
 };
 
 /// The time loop: plan.steps steps of plan.dt, loads recorded every plan.every steps, VTK
-/// frames every s.vtk_every steps (vtk_prefix: file-name prefix, empty: none), progress on
-/// stderr (label) unless s.quiet. The structure whose F_x the progress line shows: progress_id.
+/// frames every s.vtk_every steps when vtk (particles.pvd, bonds.pvd and their frames in
+/// s.out), progress on stderr (label: F_x of structure progress_id) unless s.quiet.
 template <class Sim>
 RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorder& rec,
-                  const std::string& label, const std::string& vtk_prefix = {},
-                  std::size_t progress_id = 0) {
+                  const std::string& label, bool vtk = true, std::size_t progress_id = 0) {
   RunResult r;
-  const bool vtk = s.vtk_every > 0 && !vtk_prefix.empty();
+  vtk = vtk && s.vtk_every > 0;
   std::unique_ptr<io::PvdCollection> pvd_p, pvd_b;
   if (vtk) {
-    pvd_p = std::make_unique<io::PvdCollection>(s.out / (vtk_prefix + "particles.pvd"));
-    pvd_b = std::make_unique<io::PvdCollection>(s.out / (vtk_prefix + "bonds.pvd"));
+    pvd_p = std::make_unique<io::PvdCollection>(s.out / "particles.pvd");
+    pvd_b = std::make_unique<io::PvdCollection>(s.out / "bonds.pvd");
   }
   std::int64_t frame = 0;
   sim.initialize();
@@ -487,8 +486,8 @@ RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorde
           r.vmax = std::max(r.vmax, p.v.col(i).norm());
     }
     if (vtk && st % s.vtk_every == 0) {
-      const std::string pf = vtk_prefix + "particles_" + std::to_string(frame) + ".vtp",
-                        bf = vtk_prefix + "bonds_" + std::to_string(frame) + ".vtp";
+      const std::string pf = "particles_" + std::to_string(frame) + ".vtp",
+                        bf = "bonds_" + std::to_string(frame) + ".vtp";
       io::particle_frame(sim.particles(), sim.intact_bond_counts()).write(s.out / pf);
       std::vector<double> intact(sim.bonds().intact.begin(), sim.bonds().intact.end());
       io::bond_frame(sim.particles(), sim.bonds().a, sim.bonds().b, intact, "intact")

@@ -300,7 +300,7 @@ int main(int argc, char** argv) {
                   << sim->bonds().size() << " bonds, dt = " << plan.dt << " s (" << plan.mode
                   << " limit " << plan.dt_crit << " s), " << plan.steps << " steps\n";
       scene::LoadRecorder rec(ids, csvs);
-      const auto run = scene::run_ice(sc, *sim, plan, rec, "jacket", "", ids[up]);
+      const auto run = scene::run_ice(sc, *sim, plan, rec, "jacket", true, ids[up]);
       const std::uint64_t hash = sim->state_hash();
 
       // ---------------------------------------------------------------- the isolated cone
@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
                                                   LinearContact<double>(sc.ice_steel), "isolated");
         const auto iplan = scene::plan_steps(sc, *isim, T);
         scene::LoadRecorder irec({c}, {sc.out / "loads_isolated.csv"});
-        const auto irun = scene::run_ice(sc, *isim, iplan, irec, "isolated", "", c);
+        const auto irun = scene::run_ice(sc, *isim, iplan, irec, "isolated", false, c);
         iso.t_from = scene::settled_time(sc);
         const auto st = scene::analyse_loads(sc, irec.time(), irec.series(0).fx, iso.t_from);
         iso.have = true;

@@ -49,15 +49,15 @@ def jobs():
                                            f"{s * D:g}"], None))
     # square, 4 legs, spacing 3 D, drift angles 0, 22.5, 45 deg (isolated run per angle: the
     # most upstream leg sits at another place in the sheet)
+    # (a 2 s window: the square runs are the largest scenes of the sweep)
     for a in (0, 22.5, 45):
         out.append((f"square_{a:g}deg", "square", ["--layout", "square", "--spacing",
-                                                   f"{3 * D:g}", "--drift-angle", f"{a:g}"],
-                    None))
-    # inline with a water current at the drift speed (the water carries the broken ice)
-    t_cur = duration_for(6 * D)
-    cur = ["--legs", "2", "--layout", "inline", "--duration", f"{t_cur:g}", "--current", f"{V:g}"]
-    out.append(("current_6D", "current", cur + ["--spacing", f"{6 * D:g}"], None))
-    out.append(("current_3D", "current", cur + ["--spacing", f"{3 * D:g}"], "current_6D"))
+                                                   f"{3 * D:g}", "--drift-angle", f"{a:g}",
+                                                   "--window", "2"], None))
+    # inline, 3 D, with a water current at the drift speed (the water carries the broken ice
+    # downstream with the sheet); the default scene otherwise. Not run by default (--with-current)
+    out.append(("current_3D", "current", ["--legs", "2", "--layout", "inline", "--spacing",
+                                          f"{3 * D:g}", "--current", f"{V:g}"], None))
     # independent runs first: a run waiting for its isolated run must not hold a worker early
     return [j for j in out if j[3] is None] + [j for j in out if j[3] is not None]
 
@@ -70,11 +70,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (each --threads 1)")
     ap.add_argument("--reuse", action="store_true", help="keep runs whose summary.json exists")
     ap.add_argument("--only", default="", help="comma-separated groups to run (default: all)")
+    ap.add_argument("--with-current", action="store_true",
+                    help="also the inline runs with a water current at the drift speed")
     ap.add_argument("extra", nargs="*", help="extra multi_leg options (after --)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(os.path.join(a.docs, "summaries"), exist_ok=True)
-    todo = [j for j in jobs() if not a.only or j[1] in a.only.split(",")]
+    todo = [j for j in jobs() if (not a.only or j[1] in a.only.split(","))
+            and (a.with_current or j[1] != "current")]
     done = {}
     events = {j[0]: threading.Event() for j in todo}
     log_lock = threading.Lock()
