@@ -120,8 +120,9 @@ int main(int argc, char** argv) {
     scene::add_ice_options(o, "out/multi_leg");
     // one sphere through the default 0.2 m ice (cone_ice: two). The ice needs (gap + 3 D) / v
     // = 3.9 s to reach the second leg of the default jacket, so cone_ice's d = 0.1 m would take
-    // ~12 min for the two scenes; d = 0.2 m takes ~1.5 min and gives the isolated cone the same
-    // mean peak load as cone_ice's default (29.3 vs 28.5 kN). --particle-diameter 0.1 restores it.
+    // ~12 min for the two scenes; d = 0.2 m takes ~1 min (docs/multi_leg.md: the isolated cone's
+    // mean peak load is of the same order as cone_ice's at d = 0.1 m, within the run-to-run
+    // scatter). --particle-diameter 0.1 restores cone_ice's resolution.
     o.add("particle-diameter", "0.2",
           "particle diameter d [m] (h / d spheres through the thickness; cone_ice: 0.1)");
     o.add("legs", "2", "number of legs, 2-4 (square: 4, triangle: 3; given by the layout)");
