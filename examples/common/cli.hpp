@@ -164,6 +164,7 @@ class Options {
     opts_[name] = Opt{def, help, false, {}, false};
   }
   void flag(const std::string& name, const std::string& help) { add(name, "false", help); }
+  [[nodiscard]] const std::string& program() const { return prog_; }
 
   /// Parses argv. Returns false when --help was printed (the caller exits 0).
   bool parse(int argc, char** argv) {

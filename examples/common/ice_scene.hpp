@@ -15,13 +15,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <icedem/ice_load.hpp>
 #include <icedem/icedem.hpp>
 #include <icedem/iso19906.hpp>
 #include <icedem/water.hpp>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -99,15 +103,49 @@ struct IceScene {
   WaterParams<double> wp;
   SimulationOptions so;
   fs::path out;
+  std::string params_file;   ///< the bond parameters applied ("" : the option defaults)
+  bool params_note = false;  ///< no calibration for this h and d was found
+  std::string note;  ///< a line for stderr about the bond parameters (printed by the program)
   /// The widest radius of a cone the sheet meets.
   [[nodiscard]] double r_contact() const { return cone.contact_radius(h, rho_i, rho_w); }
 };
 
+/// The calibrated parameter file for ice thickness h and particle diameter d, "" if none:
+/// docs/calibration/cone/h<h>_d<d>/params.json, h with %g, d with 3 decimals (trailing zeros
+/// dropped), e.g. h0.2_d0.1, h0.2_d0.067.
+inline std::string default_params_file(double h, double d) {
+  auto fmt = [](double x, const char* f) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, f, x);
+    std::string t = buf;
+    if (t.find('.') != std::string::npos) {
+      while (!t.empty() && t.back() == '0') t.pop_back();
+      if (!t.empty() && t.back() == '.') t.pop_back();
+    }
+    return t;
+  };
+  const fs::path p = (fs::path(ICEDEM_EXAMPLE_DIR) / ".." / ".." / "docs" / "calibration" / "cone" /
+                      ("h" + fmt(h, "%g") + "_d" + fmt(d, "%.3f")) / "params.json")
+                         .lexically_normal();
+  return fs::exists(p) ? p.string() : std::string();
+}
+
 /// Reads and checks the options of add_ice_options (applies --params first). Sets the OpenMP
 /// thread count and creates the output directory.
 inline IceScene read_ice_scene(cli::Options& o) {
-  if (!o.str("params").empty()) o.apply_params_file(o.str("params"));
   IceScene s;
+  // Bond parameters: by default the calibration for this sheet's thickness and particle size
+  // (docs/calibration/cone/h<h>_d<d>/params.json: sigma_f = 0.6 MPa, sigma_c = 2.0 MPa with a
+  // bending beam of the sheet's own depth), when there is one; --params FILE names another,
+  // --params none keeps the built-in option defaults.
+  s.params_file = o.str("params");
+  if (s.params_file.empty()) {
+    s.params_file =
+        default_params_file(o.positive("ice-thickness"), o.positive("particle-diameter"));
+    s.params_note = s.params_file.empty();
+  }
+  if (s.params_file == "none") s.params_file.clear();
+  if (!s.params_file.empty()) o.apply_params_file(s.params_file);
   s.cone.alpha_deg = o.in_range("cone-angle", 0, 90, true, true);
   s.cone.D = o.positive("waterline-diameter");
   s.cone.DT = o.non_negative("neck-diameter");
@@ -151,7 +189,10 @@ inline IceScene read_ice_scene(cli::Options& o) {
   s.bp.bond_modulus = o.positive("bond-modulus");
   s.bp.stiffness_ratio = o.positive("stiffness-ratio");
   s.bp.radius_multiplier = o.in_range("bond-radius", 0, 2, true);
-  s.bp.bond_gap_tolerance = 0.01 + 2 * s.sheet.jitter;
+  // touching pairs within the jitter's displacement, and the gaps radius scatter opens (radii
+  // shrink by up to a fraction rs: a gap of up to rs / (1 - rs) of r_a + r_b)
+  s.bp.bond_gap_tolerance = std::min(
+      0.49, 0.01 + 2 * s.sheet.jitter + s.sheet.radius_scatter / (1 - s.sheet.radius_scatter));
   const double cov = o.in_range("strength-cov", 0, 0.5, false, true);
   if (cov > 0) {
     s.bp.scatter.kind = StrengthScatter::Kind::normal;
@@ -188,6 +229,28 @@ inline IceScene read_ice_scene(cli::Options& o) {
   s.sample_every = o.integer("sample-every", 0, 1LL << 40);
   s.vtk_every = o.integer("vtk-every", 0, 1LL << 40);
   fs::create_directories(s.out);
+  if (!s.quiet && !s.params_file.empty()) {
+    // calibrated strengths hold for the particle size and sheet depth they were fitted at
+    std::ifstream pin(s.params_file);
+    std::stringstream pss;
+    pss << pin.rdbuf();
+    const auto kv = cli::Json::parse_flat(pss.str(), "--params " + s.params_file);
+    auto num_of = [&](const char* key) {
+      const auto it = kv.find(key);
+      return it == kv.end() ? 0.0 : std::strtod(it->second.c_str(), nullptr);
+    };
+    const double cd = num_of("particle-diameter"), ch = num_of("calibration_bending_depth_m");
+    if ((cd > 0 && std::abs(cd - s.d) > 1e-6 * s.d) || (ch > 0 && std::abs(ch - s.h) > 1e-6 * s.h))
+      s.note = o.program() + ": note: the bond parameters in " + s.params_file +
+               " were calibrated for d = " + cli::Json::num(cd) + " m, h = " + cli::Json::num(ch) +
+               " m; this run has d = " + cli::Json::num(s.d) + " m, h = " + cli::Json::num(s.h) +
+               " m (calibrate for it: docs/calibration.md)\n";
+  }
+  if (!s.quiet && s.params_note)
+    s.note = o.program() + ": note: no calibrated bond parameters for h = " + cli::Json::num(s.h) +
+             " m, d = " + cli::Json::num(s.d) +
+             " m in docs/calibration/cone; the option defaults are used (calibrate: "
+             "docs/calibration.md)\n";
   return s;
 }
 
@@ -455,6 +518,7 @@ struct RunResult {
   double wall_s = 0;
   double vmax = 0;  ///< fastest free particle at the samples [m/s]
   double energy_balance_error = 0;
+  EnergyLedger energy_start, energy_end;  ///< the ledger before the first and after the last step
 };
 
 /// The time loop: plan.steps steps of plan.dt, loads recorded every plan.every steps, VTK
@@ -472,7 +536,8 @@ RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorde
   }
   std::int64_t frame = 0;
   sim.initialize();
-  const double e0_total = sim.energy().total();
+  r.energy_start = sim.energy();
+  const double e0_total = r.energy_start.total();
   cli::Stopwatch clock;
   for (std::int64_t st = 1; st <= plan.steps; ++st) {
     sim.step(plan.dt);
@@ -504,6 +569,7 @@ RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorde
   r.wall_s = clock.seconds();
   rec.close();
   const auto e = sim.energy();
+  r.energy_end = e;
   const double turnover = e.dissipated() + std::abs(e.work_in());
   r.energy_balance_error = turnover > 0 ? std::abs(e.total() - e0_total) / turnover : 0.0;
   return r;

@@ -276,6 +276,7 @@ int main(int argc, char** argv) {
       iso.source = iso_from;
     }
 
+    if (!sc.quiet) std::cerr << sc.note;
     if (!sc.quiet)
       std::cerr << "multi_leg: " << n << " legs, " << layout << ", spacing " << spacing
                 << " m, drift angle " << theta_deg << " deg; sheet " << Ls << " x " << W << " m, "
