@@ -69,6 +69,11 @@ SWEEPS = [
     # between broken neighbours carry load while the specimen still holds
     ("friction_heterogeneous", "friction", [0.0, 0.3, 0.6, 0.9], ("compression", "bending"),
      {"strength-cov": 0.3}),
+    # the same at the calibrated bond strengths (docs/calibration/params.json: shear-weak bonds,
+    # sigma_b^s = 0.2 sigma_b^n, the regime of real ice, sigma_c / sigma_f ~ 3.3)
+    ("friction_calibrated", "friction", [0.0, 0.3, 0.6, 0.9], ("compression", "bending"),
+     {"strength-cov": 0.3, "bond-tensile-strength": 922527.6814055953,
+      "bond-shear-strength": 180703.96700321528}),
 ]
 DEFAULT_SIZES = [3, 4, 5, 6]  # depth / d of the bending beam
 
@@ -439,6 +444,7 @@ def analyse(out, rows):
         "bond_friction": (r"bond friction $\mu_b$", 1.0, False, False, False),
         "friction": (r"inter-particle friction $\mu$", 1.0, False, False, False),
         "friction_heterogeneous": (r"inter-particle friction $\mu$ (bond strength scatter, CoV 0.3)", 1.0, False, False, False),
+        "friction_calibrated": (r"inter-particle friction $\mu$ (calibrated bonds, scatter CoV 0.3)", 1.0, False, False, False),
         "seed": ("seed", 1.0, False, False, False),
         "depth_over_d": ("bending depth / particle diameter  (compression width / d = 1.2x)", 1.0, False, False, True),
         "loading_speed_factor": ("loading speed / default speed", 1.0, False, False, False),
