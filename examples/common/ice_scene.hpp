@@ -535,11 +535,13 @@ RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorde
     pvd_b = std::make_unique<io::PvdCollection>(s.out / "bonds.pvd");
   }
   std::int64_t frame = 0;
-  sim.initialize();
+  // a simulation restored from a checkpoint (--restart) is initialized already and goes on
+  // from the step it holds: initializing it again would rebuild its neighbour lists
+  if (!sim.initialized()) sim.initialize();
   r.energy_start = sim.energy();
   const double e0_total = r.energy_start.total();
   cli::Stopwatch clock;
-  for (std::int64_t st = 1; st <= plan.steps; ++st) {
+  for (std::int64_t st = sim.steps() + 1; st <= plan.steps; ++st) {
     sim.step(plan.dt);
     rec.accumulate(sim);
     if (st % plan.every == 0) {

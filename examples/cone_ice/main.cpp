@@ -13,6 +13,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/checkpointing.hpp"
 #include "common/ice_scene.hpp"
 
 using namespace icedem;
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
         "cone_ice",
         "level ice against a narrow upward-breaking cone; load history, ISO 19906 comparison");
     scene::add_ice_options(o, "out/cone_ice");
+    cli::add_checkpoint_options(o);
     if (!o.parse(argc, argv)) return 0;
     const scene::IceScene sc = scene::read_ice_scene(o);
     if (!(sc.duration > 0))
@@ -38,11 +40,16 @@ int main(int argc, char** argv) {
       const std::size_t cone =
           sim->add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
       const auto plan = scene::plan_steps(sc, *sim, sc.duration);
+      // --checkpoint-every / --restart (docs/checkpoint.md): a restarted run's CSV and
+      // statistics cover the steps after the restart
+      const std::int64_t start = cli::apply_checkpointing(o, *sim, sc.out);
       if (!sc.quiet) std::cerr << sc.note;
       if (!sc.quiet)
         std::cerr << "cone_ice: " << sim->particles().size() << " particles, "
                   << sim->bonds().size() << " bonds, dt = " << plan.dt << " s (" << plan.mode
-                  << " limit " << plan.dt_crit << " s), " << plan.steps << " steps\n";
+                  << " limit " << plan.dt_crit << " s), " << plan.steps << " steps"
+                  << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
+                  << "\n";
       scene::LoadRecorder rec({cone}, {sc.out / "loads.csv"});
       if (sc.vtk_every > 0) scene::write_cone_vtp(sc.out / "cone.vtp", shape, 0.0, 0.0);
       const auto run = scene::run_ice(sc, *sim, plan, rec, "cone", true, cone);

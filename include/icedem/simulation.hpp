@@ -811,6 +811,8 @@ class Simulation {
   }
 
   /// Loads of the current configuration without advancing (dt = 0: no incremental change).
+  /// True once initialize() ran (or a checkpoint restored an initialized state).
+  [[nodiscard]] bool initialized() const { return initialized_; }
   void initialize() {
     prepare_topology();
     update_broadphase(true);

@@ -5,92 +5,20 @@
 //
 // The binaries are looked up in ICEDEM_BIN_DIR (a compile definition: the directory holding the
 // example executables). Without it the cases only warn.
-#include <sys/wait.h>
-
-#include <catch2/catch.hpp>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <map>
+#include <cmath>
 #include <numbers>
-#include <sstream>
-#include <string>
-#include <vector>
 
-#include "../../examples/common/cli.hpp"
+#include "../common/example_run.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace icedem::test;
 
-struct Result {
-  int rc = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path work_dir() {
-#ifdef ICEDEM_TEST_OUTPUT_DIR
-  fs::path d = fs::path(ICEDEM_TEST_OUTPUT_DIR) / "examples_lab";
-#else
-  fs::path d = fs::temp_directory_path() / "icedem_examples_lab";
-#endif
-  fs::create_directories(d);
-  return d;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
-#ifdef ICEDEM_BIN_DIR
-constexpr bool have_bin_dir = true;
-fs::path binary(const std::string& name) { return fs::path(ICEDEM_BIN_DIR) / name; }
-#else
-constexpr bool have_bin_dir = false;
-fs::path binary(const std::string& name) { return fs::path(name); }
-#endif
+fs::path work_dir() { return icedem::test::work_dir("examples_lab"); }
 
 /// Runs an example with the given arguments; stdout and stderr are captured in files.
 Result run(const std::string& name, const std::vector<std::string>& args, const std::string& tag) {
-  const fs::path dir = work_dir();
-  const fs::path o = dir / (tag + ".stdout"), e = dir / (tag + ".stderr");
-  std::string cmd = quote(binary(name).string());
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " > " + quote(o.string()) + " 2> " + quote(e.string()) + " < /dev/null";
-  const int st = std::system(cmd.c_str());
-  Result r;
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
-
-std::string last_line(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
-  const auto k = t.rfind('\n');
-  return k == std::string::npos ? t : t.substr(k + 1);
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  if (!s.empty() && s.back() != '\n') ++n;
-  return n;
+  return run_example(name, args, work_dir(), tag);
 }
 
 double number(const std::map<std::string, std::string>& j, const std::string& k) {
@@ -101,25 +29,6 @@ double number(const std::map<std::string, std::string>& j, const std::string& k)
 
 bool matplotlib_available() {
   return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
-
-/// Checks a successful run: status 0, a parsable summary as the last line, equal to summary.json.
-std::map<std::string, std::string> check_summary(const Result& r, const fs::path& out,
-                                                 const std::vector<std::string>& keys) {
-  INFO("stderr: " << r.err);
-  REQUIRE(r.rc == 0);
-  const std::string line = last_line(r.out);
-  REQUIRE(!line.empty());
-  REQUIRE(line.front() == '{');
-  std::map<std::string, std::string> j;
-  REQUIRE_NOTHROW(j = icedem::cli::Json::parse_flat(line, "last stdout line"));
-  for (const auto& k : keys) {
-    INFO("key " << k);
-    CHECK(j.count(k) == 1);
-  }
-  REQUIRE(fs::exists(out / "summary.json"));
-  CHECK(last_line(slurp(out / "summary.json")) == line);
-  return j;
 }
 
 }  // namespace

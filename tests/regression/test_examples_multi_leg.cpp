@@ -4,106 +4,21 @@
 //
 // The binary is looked up in ICEDEM_BIN_DIR (see test_examples_lab.cpp). Without it the cases
 // only warn.
-#include <sys/wait.h>
-
-#include <catch2/catch.hpp>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#include "../../examples/common/cli.hpp"
+#include "../common/example_run.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace icedem::test;
 
-struct Result {
-  int rc = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path work_dir() {
-#ifdef ICEDEM_TEST_OUTPUT_DIR
-  fs::path d = fs::path(ICEDEM_TEST_OUTPUT_DIR) / "examples_multi_leg";
-#else
-  fs::path d = fs::temp_directory_path() / "icedem_examples_multi_leg";
-#endif
-  fs::create_directories(d);
-  return d;
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
-#ifdef ICEDEM_BIN_DIR
-constexpr bool have_bin_dir = true;
-fs::path binary() { return fs::path(ICEDEM_BIN_DIR) / "multi_leg"; }
-#else
-constexpr bool have_bin_dir = false;
-fs::path binary() { return fs::path("multi_leg"); }
-#endif
+fs::path work_dir() { return icedem::test::work_dir("examples_multi_leg"); }
+fs::path binary() { return icedem::test::binary("multi_leg"); }
 
 Result run(const std::vector<std::string>& args, const std::string& tag) {
-  const fs::path dir = work_dir();
-  const fs::path o = dir / (tag + ".stdout"), e = dir / (tag + ".stderr");
-  std::string cmd = quote(binary().string());
-  for (const auto& a : args) {
-    cmd += ' ';  // (not " " + quote(a): GCC 12 reports a false -Wrestrict there)
-    cmd += quote(a);
-  }
-  cmd += " > " + quote(o.string()) + " 2> " + quote(e.string()) + " < /dev/null";
-  const int st = std::system(cmd.c_str());
-  Result r;
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
-
-std::string last_line(const std::string& s) {
-  std::string t = s;
-  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
-  const auto k = t.rfind('\n');
-  return k == std::string::npos ? t : t.substr(k + 1);
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  if (!s.empty() && s.back() != '\n') ++n;
-  return n;
+  return run_example("multi_leg", args, work_dir(), tag);
 }
 
 std::map<std::string, std::string> summary(const Result& r, const fs::path& out) {
-  INFO("stderr: " << r.err);
-  REQUIRE(r.rc == 0);
-  const std::string line = last_line(r.out);
-  REQUIRE(!line.empty());
-  REQUIRE(line.front() == '{');
-  std::map<std::string, std::string> j;
-  REQUIRE_NOTHROW(j = icedem::cli::Json::parse_flat(line, "last stdout line"));
-  REQUIRE(fs::exists(out / "summary.json"));
-  CHECK(last_line(slurp(out / "summary.json")) == line);
-  return j;
+  return check_summary(r, out);
 }
 
 /// A tiny jacket: D = 0.6 m cones, 0.1 m ice of 0.1 m spheres, the edge 2 cm from the first

@@ -1,0 +1,120 @@
+// The cone_ice example (the main job) on a tiny, short scene: the summary keys the issue lists,
+// the load CSV, a restart from a checkpoint continuing bitwise (same state hash as the
+// uninterrupted run), and bad input exiting with status 2 and one line naming the option.
+#include "../common/example_run.hpp"
+
+namespace {
+
+using namespace icedem::test;
+
+fs::path work_dir() { return icedem::test::work_dir("examples_cone"); }
+
+Result run(const std::vector<std::string>& args, const std::string& tag) {
+  return run_example("cone_ice", args, work_dir(), tag);
+}
+
+/// A 0.6 m cone in 0.1 m ice of 0.1 m spheres (one layer, the calibrated h0.1_d0.1 parameters),
+/// the edge 2 cm from the cone, 0.5 s (statistics from 0.275 s): ~200 spheres, ~22k steps.
+std::vector<std::string> tiny(const fs::path& out) {
+  return {"--waterline-diameter",
+          "0.6",
+          "--neck-diameter",
+          "0.2",
+          "--cone-depth",
+          "0.3",
+          "--leg-height",
+          "0.5",
+          "--ice-thickness",
+          "0.1",
+          "--particle-diameter",
+          "0.1",
+          "--gap",
+          "0.02",
+          "--duration",
+          "0.5",
+          "--threads",
+          "2",
+          "--quiet",
+          "--no-plot",
+          "--out",
+          out.string()};
+}
+
+}  // namespace
+
+TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
+          "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path a = work_dir() / "straight", b = work_dir() / "restarted";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  auto args = tiny(a);
+  args.insert(args.end(), {"--checkpoint-every", "8000"});
+  const auto ja =
+      check_summary(run(args, "straight"), a,
+                    {"peak_force_x_n", "mean_force_x_n", "mean_peak_force_x_n", "peak_force_z_n",
+                     "breaking_frequency_hz", "iso_croasdale_n", "iso_ralston_n", "particles",
+                     "bonds", "bonds_broken", "steps", "simulated_s", "wall_s", "state_hash",
+                     "energy_balance_error", "params_file"});
+  CHECK(std::stod(ja.at("peak_force_x_n")) > 0);  // the ice met the cone
+  CHECK(std::stod(ja.at("iso_croasdale_n")) > 0);
+  CHECK(ja.at("params_file").find("h0.1_d0.1") != std::string::npos);
+  REQUIRE(fs::exists(a / "loads.csv"));
+  CHECK(count_lines(slurp(a / "loads.csv")) > 100);
+  REQUIRE(fs::exists(a / "checkpoint.ickp"));
+  // the checkpoint holds the last multiple of 8000 steps; restart from a copy of it
+  fs::create_directories(b);
+  fs::copy_file(a / "checkpoint.ickp", b / "start.ickp");
+  auto rargs = tiny(b);
+  rargs.insert(rargs.end(), {"--restart", (b / "start.ickp").string()});
+  const auto jb = check_summary(run(rargs, "restarted"), b);
+  CHECK(jb.at("state_hash") == ja.at("state_hash"));
+  CHECK(jb.at("bonds_broken") == ja.at("bonds_broken"));
+  CHECK(jb.at("simulated_s") == ja.at("simulated_s"));
+}
+
+TEST_CASE("cone_ice refuses bad input with status 2 and one line", "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  struct Bad {
+    std::vector<std::string> args;
+    const char* names;
+  };
+  const std::vector<Bad> cases = {
+      {{"--cone-angle", "0"}, "--cone-angle"},
+      {{"--cone-angle", "90"}, "--cone-angle"},
+      {{"--cone-angle", "-30"}, "--cone-angle"},
+      {{"--neck-diameter", "1.2"}, "--neck-diameter"},
+      {{"--neck-diameter", "1.0"}, "--neck-diameter"},
+      {{"--ice-thickness", "0.05"}, "--ice-thickness"},
+      {{"--ice-speed", "0"}, "--ice-speed"},
+      {{"--ice-speed", "-0.5"}, "--ice-speed"},
+      {{"--ice-speed", "nan"}, "--ice-speed"},
+      {{"--duration", "0"}, "--duration"},
+      {{"--waterline-diameter", "inf"}, "--waterline-diameter"},
+      {{"--params", "/nonexistent/params.json"}, "--params"},
+      {{"--restart", "/nonexistent/ck.ickp"}, "--restart"},
+      {{"--no-such-option", "1"}, "--no-such-option"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    const fs::path out = work_dir() / ("bad_" + std::to_string(k));
+    fs::remove_all(out);
+    args.insert(args.end(), {"--out", out.string(), "--no-plot", "--duration", "0.01"});
+    if (c.args.front() == "--duration") args.resize(args.size() - 2);
+    const Result r = run(args, "bad_" + std::to_string(k++));
+    INFO(c.args.front() << " " << c.args.back() << ": stderr '" << r.err << "'");
+    CHECK(r.rc == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find(c.names) != std::string::npos);
+    CHECK(r.err.rfind("cone_ice: ", 0) == 0);
+    CHECK(r.out.empty());
+    CHECK(!fs::exists(out / "summary.json"));
+  }
+}
