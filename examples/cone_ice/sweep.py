@@ -105,7 +105,7 @@ class Runner:
 FIELDS = ["study", "parameter", "value", "cone_angle_deg", "waterline_diameter_m", "neck_diameter_m",
           "ice_thickness_m", "ice_speed_m_s", "particle_diameter_m", "timestep_fraction", "timestep_s",
           "mean_peak_force_x_n", "peak_force_x_n", "mean_force_x_n", "peak_events",
-          "mean_peak_force_z_n", "iso_croasdale_n", "iso_ralston_n", "mean_peak_over_croasdale",
+          "mean_force_z_n", "mean_peak_force_z_n", "iso_croasdale_n", "iso_ralston_n", "mean_peak_over_croasdale",
           "mean_peak_over_ralston", "mean_peak_per_sigma_f_h2", "breaking_frequency_hz",
           "breaking_frequency_spectrum_hz", "breaking_period_s", "iec_frequency_band_low_hz",
           "iec_frequency_band_high_hz", "mean_piece_size_m", "max_speed_over_drift",
