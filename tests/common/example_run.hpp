@@ -115,4 +115,33 @@ inline std::map<std::string, std::string> check_summary(const Result& r, const f
   return j;
 }
 
+/// The options of a tiny ice scene for cone_ice and multi_leg: D = 0.6 m cones (neck 0.2 m,
+/// 0.3 m below the waterline, a 0.5 m leg), 0.1 m ice of 0.1 m spheres (one layer, the
+/// calibrated h0.1_d0.1 bonds), the edge 2 cm from the (first) cone, quiet, no plot.
+inline std::vector<std::string> tiny_ice_scene(const fs::path& out, const std::string& duration,
+                                               const std::string& threads) {
+  return {"--waterline-diameter",
+          "0.6",
+          "--neck-diameter",
+          "0.2",
+          "--cone-depth",
+          "0.3",
+          "--leg-height",
+          "0.5",
+          "--ice-thickness",
+          "0.1",
+          "--particle-diameter",
+          "0.1",
+          "--gap",
+          "0.02",
+          "--duration",
+          duration,
+          "--threads",
+          threads,
+          "--quiet",
+          "--no-plot",
+          "--out",
+          out.string()};
+}
+
 }  // namespace icedem::test

@@ -15,30 +15,7 @@ Result run(const std::vector<std::string>& args, const std::string& tag) {
 
 /// A 0.6 m cone in 0.1 m ice of 0.1 m spheres (one layer, the calibrated h0.1_d0.1 parameters),
 /// the edge 2 cm from the cone, 0.5 s (statistics from 0.275 s): ~200 spheres, ~22k steps.
-std::vector<std::string> tiny(const fs::path& out) {
-  return {"--waterline-diameter",
-          "0.6",
-          "--neck-diameter",
-          "0.2",
-          "--cone-depth",
-          "0.3",
-          "--leg-height",
-          "0.5",
-          "--ice-thickness",
-          "0.1",
-          "--particle-diameter",
-          "0.1",
-          "--gap",
-          "0.02",
-          "--duration",
-          "0.5",
-          "--threads",
-          "2",
-          "--quiet",
-          "--no-plot",
-          "--out",
-          out.string()};
-}
+std::vector<std::string> tiny(const fs::path& out) { return tiny_ice_scene(out, "0.5", "2"); }
 
 }  // namespace
 

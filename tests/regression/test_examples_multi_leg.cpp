@@ -24,30 +24,9 @@ std::map<std::string, std::string> summary(const Result& r, const fs::path& out)
 /// A tiny jacket: D = 0.6 m cones, 0.1 m ice of 0.1 m spheres, the edge 2 cm from the first
 /// cone, 0.3 s (the ice reaches the first cone after 25 ms): ~200 spheres, ~13k steps.
 std::vector<std::string> tiny(const fs::path& out, const std::string& threads) {
-  return {"--waterline-diameter",
-          "0.6",
-          "--neck-diameter",
-          "0.2",
-          "--cone-depth",
-          "0.3",
-          "--leg-height",
-          "0.5",
-          "--ice-thickness",
-          "0.1",
-          "--particle-diameter",
-          "0.1",
-          "--gap",
-          "0.02",
-          "--duration",
-          "0.3",
-          "--spacing",
-          "0.9",
-          "--threads",
-          threads,
-          "--quiet",
-          "--no-plot",
-          "--out",
-          out.string()};
+  auto args = tiny_ice_scene(out, "0.3", threads);
+  args.insert(args.end(), {"--spacing", "0.9"});
+  return args;
 }
 
 }  // namespace
