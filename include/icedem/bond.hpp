@@ -61,7 +61,7 @@ template <class S>
 ICEDEM_INLINE Vec3<S> rotate_a_to_b(const Vec3<S>& v, const Vec3<S>& a, const Vec3<S>& b) {
   const Vec3<S> k = cross3(a, b);
   const S c = dot3(a, b);
-  if (c <= S(-0.999999)) return -v;  // a 180 degree flip in one step cannot happen physically
+  if (c < S(-0.999999)) return -v;  // a 180 degree flip in one step cannot happen physically
   return v * c + cross3(k, v) + k * (dot3(k, v) / (S(1) + c));
 }
 /// Rotates v about unit n by the Cayley rotation of angle ~ phi (tan(phi'/2) = phi/2): exactly
@@ -107,10 +107,10 @@ ICEDEM_INLINE BondUpdate<S> parallel_bond_update(const BondKinematics<S>& k,
   Vec3<S> mb = detail::rotate_about<S>(detail::rotate_a_to_b<S>(prev.mb, n_prev, n), n, spin);
   fs -= dot3(fs, n) * n;  // remove round-off off the plane
   mb -= dot3(mb, n) * n;
-  // contact point midway in the gap
-  const Vec3<S> xc = k.xa + (k.ra + S(0.5) * (L - k.ra - k.rb)) * n;
-  u.contact_point = xc;
-  const Vec3<S> ca = xc - k.xa, cb = xc - k.xb;
+  // contact point midway in the gap, as arms from both centres
+  const Vec3<S> ca = (k.ra + S(0.5) * (L - k.ra - k.rb)) * n;
+  const Vec3<S> cb = ca - d;
+  u.contact_point = k.xa + ca;
   const Vec3<S> vc = (k.vb + cross3(k.wb, cb)) - (k.va + cross3(k.wa, ca));
   const Vec3<S> dus = (vc - dot3(vc, n) * n) * dt;
   const Vec3<S> dth = (k.wb - k.wa) * dt;
@@ -125,6 +125,152 @@ ICEDEM_INLINE BondUpdate<S> parallel_bond_update(const BondKinematics<S>& k,
   u.torque_b = m + cross3(cb, u.force_b);
   u.torque_a = -m - cross3(ca, u.force_b);
   return u;
+}
+
+#if defined(_OPENMP) || defined(ICEDEM_OPENMP_SIMD)
+#define ICEDEM_SIMD _Pragma("omp simd")
+#else
+#define ICEDEM_SIMD
+#endif
+
+/// A batch of up to N bond updates in structure-of-arrays form: what parallel_bond_update does
+/// for one bond, laid out so that the compiler vectorises across bonds. The caller gathers the
+/// inputs, calls parallel_bond_update_batch and reads the outputs; fs, mb, mt and the normal are
+/// updated in place (previous in, new out).
+template <class S, int N = 64>
+struct BondBatch {
+  static constexpr int capacity = N;
+  // inputs
+  alignas(64) S dx[N], dy[N], dz[N];  ///< x_b - x_a
+  alignas(64) S vax[N], vay[N], vaz[N], vbx[N], vby[N], vbz[N];
+  alignas(64) S wax[N], way[N], waz[N], wbx[N], wby[N], wbz[N];
+  alignas(64) S ra[N], rb[N], L0[N], rbar[N], knbar[N], ksbar[N];
+  // in: previous loads and normal; out: the new ones
+  alignas(64) S fsx[N], fsy[N], fsz[N], mbx[N], mby[N], mbz[N], mt[N];
+  alignas(64) S nx[N], ny[N], nz[N];
+  // outputs: normal force, force on b, torques on a and b, peripheral stresses
+  alignas(64) S fn[N];
+  alignas(64) S Fx[N], Fy[N], Fz[N], tax[N], tay[N], taz[N], tbx[N], tby[N], tbz[N];
+  alignas(64) S sig_n[N], sig_b[N], tau_s[N], tau_t[N], comp[N];
+  // scratch: the bond length and the squared norms of the shear force and bending moment
+  alignas(64) S len[N], fs2[N], mb2[N];
+};
+
+namespace detail {
+/// In-place square root of count values with Eigen's packet math: std::sqrt in a loop keeps a
+/// branch for errno (negative input) that stops GCC from vectorising the loop.
+template <class S>
+ICEDEM_INLINE void sqrt_in_place(S* v, int count) {
+  Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>> a(v, count);
+  a = a.sqrt();
+}
+}  // namespace detail
+
+/// parallel_bond_update and bond_stress for `count` bonds of a batch, operation for operation
+/// the same arithmetic as the one-bond functions (bitwise the same results when the compiler
+/// contracts neither into fused multiply-adds; tests/unit/test_bond.cpp), without branches: the
+/// 180-degree guard of the frame turn is a select.
+template <class S, int N>
+ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S dt, S beta,
+                                              bool tensile_uses_abs_normal) {
+  const S cpi = S(pi);
+  ICEDEM_SIMD
+  for (int j = 0; j < count; ++j)
+    B.len[j] = B.dx[j] * B.dx[j] + B.dy[j] * B.dy[j] + B.dz[j] * B.dz[j];
+  detail::sqrt_in_place(B.len, count);
+  ICEDEM_SIMD
+  for (int j = 0; j < count; ++j) {
+    const S dx = B.dx[j], dy = B.dy[j], dz = B.dz[j];
+    const S L = B.len[j];
+    const S nx = dx / L, ny = dy / L, nz = dz / L;
+    const S wax = B.wax[j], way = B.way[j], waz = B.waz[j];
+    const S wbx = B.wbx[j], wby = B.wby[j], wbz = B.wbz[j];
+    const S spin = S(0.5) * ((wax + wbx) * nx + (way + wby) * ny + (waz + wbz) * nz) * dt;
+    // turn n_prev -> n (rotate_a_to_b)
+    const S px = B.nx[j], py = B.ny[j], pz = B.nz[j];
+    const S kx = py * nz - pz * ny, ky = pz * nx - px * nz, kz = px * ny - py * nx;
+    const S c = px * nx + py * ny + pz * nz;
+    // the 180-degree guard (c < -0.999999: -v) as arithmetic, since GCC does not if-convert a
+    // floating-point comparison under the default -ftrapping-math: keep is exactly 1 or 0,
+    // keep = 0 turns the result into -v, and the divisor then stays near 1
+    const S keep = S(0.5) + S(0.5) * std::copysign(S(1), c + S(0.999999));
+    const S inv1c = (S(1) + c) + (S(1) - keep);
+    // about n by spin (rotate_about, Cayley)
+    const S t = S(0.5) * spin, dd = S(1) / (S(1) + t * t);
+    const S cs = (S(1) - t * t) * dd, sn = S(2) * t * dd, omc = S(1) - cs;
+    auto carry = [&](S vx, S vy, S vz, S& ox, S& oy, S& oz) {
+      const S kv = (kx * vx + ky * vy + kz * vz) / inv1c;
+      S rx = vx * c + (ky * vz - kz * vy) + kx * kv;
+      S ry = vy * c + (kz * vx - kx * vz) + ky * kv;
+      S rz = vz * c + (kx * vy - ky * vx) + kz * kv;
+      rx = keep * rx - (S(1) - keep) * vx;
+      ry = keep * ry - (S(1) - keep) * vy;
+      rz = keep * rz - (S(1) - keep) * vz;
+      const S nv = (nx * rx + ny * ry + nz * rz) * omc;
+      S qx = rx * cs + (ny * rz - nz * ry) * sn + nx * nv;
+      S qy = ry * cs + (nz * rx - nx * rz) * sn + ny * nv;
+      S qz = rz * cs + (nx * ry - ny * rx) * sn + nz * nv;
+      const S off = qx * nx + qy * ny + qz * nz;  // remove round-off off the plane
+      ox = qx - off * nx;
+      oy = qy - off * ny;
+      oz = qz - off * nz;
+    };
+    S fsx, fsy, fsz, mbx, mby, mbz;
+    carry(B.fsx[j], B.fsy[j], B.fsz[j], fsx, fsy, fsz);
+    carry(B.mbx[j], B.mby[j], B.mbz[j], mbx, mby, mbz);
+    // contact point midway in the gap
+    const S ra = B.ra[j], rb = B.rb[j];
+    const S sa = ra + S(0.5) * (L - ra - rb);
+    const S cax = sa * nx, cay = sa * ny, caz = sa * nz;
+    const S cbx = cax - dx, cby = cay - dy, cbz = caz - dz;
+    const S vcx = (B.vbx[j] + (wby * cbz - wbz * cby)) - (B.vax[j] + (way * caz - waz * cay));
+    const S vcy = (B.vby[j] + (wbz * cbx - wbx * cbz)) - (B.vay[j] + (waz * cax - wax * caz));
+    const S vcz = (B.vbz[j] + (wbx * cby - wby * cbx)) - (B.vaz[j] + (wax * cay - way * cax));
+    const S vn = vcx * nx + vcy * ny + vcz * nz;
+    const S dusx = (vcx - vn * nx) * dt, dusy = (vcy - vn * ny) * dt, dusz = (vcz - vn * nz) * dt;
+    const S dthx = (wbx - wax) * dt, dthy = (wby - way) * dt, dthz = (wbz - waz) * dt;
+    const S dtt = dthx * nx + dthy * ny + dthz * nz;
+    const S dtbx = dthx - dtt * nx, dtby = dthy - dtt * ny, dtbz = dthz - dtt * nz;
+    // section (BondSection::of) and stiffnesses
+    const S rbar = B.rbar[j];
+    const S area = cpi * rbar * rbar;
+    const S inertia = area * rbar * rbar / S(4), polar = area * rbar * rbar / S(2);
+    const S kn = B.knbar[j], ks = B.ksbar[j];
+    const S knA = kn * area, ksA = ks * area, ksJ = ks * polar, knI = kn * inertia;
+    const S fn = knA * (L - B.L0[j]);
+    fsx = fsx - ksA * dusx, fsy = fsy - ksA * dusy, fsz = fsz - ksA * dusz;
+    const S mt = B.mt[j] - ksJ * dtt;
+    mbx = mbx - knI * dtbx, mby = mby - knI * dtby, mbz = mbz - knI * dtbz;
+    const S Fx = -fn * nx + fsx, Fy = -fn * ny + fsy, Fz = -fn * nz + fsz;
+    const S mx = mt * nx + mbx, my = mt * ny + mby, mz = mt * nz + mbz;
+    B.tbx[j] = mx + (cby * Fz - cbz * Fy);
+    B.tby[j] = my + (cbz * Fx - cbx * Fz);
+    B.tbz[j] = mz + (cbx * Fy - cby * Fx);
+    B.tax[j] = -mx - (cay * Fz - caz * Fy);
+    B.tay[j] = -my - (caz * Fx - cax * Fz);
+    B.taz[j] = -mz - (cax * Fy - cay * Fx);
+    B.Fx[j] = Fx, B.Fy[j] = Fy, B.Fz[j] = Fz;
+    B.fn[j] = fn, B.mt[j] = mt;
+    B.fsx[j] = fsx, B.fsy[j] = fsy, B.fsz[j] = fsz;
+    B.mbx[j] = mbx, B.mby[j] = mby, B.mbz[j] = mbz;
+    B.nx[j] = nx, B.ny[j] = ny, B.nz[j] = nz;
+    B.mb2[j] = mbx * mbx + mby * mby + mbz * mbz;
+    B.fs2[j] = fsx * fsx + fsy * fsy + fsz * fsz;
+  }
+  detail::sqrt_in_place(B.mb2, count);
+  detail::sqrt_in_place(B.fs2, count);
+  // bond_stress
+  ICEDEM_SIMD
+  for (int j = 0; j < count; ++j) {
+    const S rbar = B.rbar[j], fn = B.fn[j];
+    const S area = cpi * rbar * rbar;
+    const S inertia = area * rbar * rbar / S(4), polar = area * rbar * rbar / S(2);
+    B.sig_n[j] = (tensile_uses_abs_normal ? std::abs(fn) : fn) / area;
+    B.sig_b[j] = beta * B.mb2[j] * rbar / inertia;
+    B.tau_s[j] = B.fs2[j] / area;
+    B.tau_t[j] = beta * std::abs(B.mt[j]) * rbar / polar;
+    B.comp[j] = -fn / area;
+  }
 }
 
 /// Per-bond strength scatter (real specimens are not perfect). Scales multiply the strengths.
@@ -228,8 +374,10 @@ struct BondStore {
   Mat3X<S> fs, mb, n_prev;
   std::vector<std::uint8_t> intact;
   ArrayX<S> scale_n, scale_s;  ///< strength scales (empty: all 1)
-  // edge colouring: bonds of one colour share no particle, so a colour is scattered in parallel
-  std::vector<index_t> color_offset{0}, order;
+  // chunk colouring: bonds [chunk * chunk_size, (chunk + 1) * chunk_size) form a chunk; chunks
+  // of one colour share no particle, so a colour's chunks run in parallel, each in bond order
+  index_t chunk_size = 1;
+  std::vector<index_t> chunk_color_offset{0}, chunk_order;
   // per-particle adjacency (CSR of bond indices) for lookups and output
   std::vector<index_t> adj_offset{0}, adj;
 
@@ -239,8 +387,8 @@ struct BondStore {
   }
   [[nodiscard]] BondLoads<S> loads(index_t k) const { return {fn[k], fs.col(k), mt[k], mb.col(k)}; }
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return a.size() * (2 * sizeof(index_t) + 15 * sizeof(S) + 1) + order.size() * sizeof(index_t) +
-           adj.size() * sizeof(index_t);
+    return a.size() * (2 * sizeof(index_t) + 15 * sizeof(S) + 1) +
+           chunk_order.size() * sizeof(index_t) + adj.size() * sizeof(index_t);
   }
 };
 
@@ -316,6 +464,54 @@ inline void color_pairs(index_t nvert, const std::vector<index_t>& u, const std:
   std::vector<index_t> fill(offset.begin(), offset.end() - 1);
   for (std::size_t e = 0; e < m; ++e)
     order[static_cast<std::size_t>(fill[color_scratch[e]]++)] = static_cast<index_t>(e);
+}
+
+/// Greedy colouring of bond chunks: the bonds (u[e], v[e]) are cut into chunks of `size`
+/// consecutive bonds, and chunks that share a particle get different colours. Deterministic
+/// (serial, in chunk order). Returns false, with nothing usable, if more than 256 colours would
+/// be needed (a bond list in no spatial order); callers then try smaller chunks (size 1 is the
+/// edge colouring of color_pairs, which never needs more than 2 max_degree - 1 colours).
+inline bool color_chunks(index_t nvert, const std::vector<index_t>& u,
+                         const std::vector<index_t>& v, index_t size, std::vector<index_t>& offset,
+                         std::vector<index_t>& order, std::vector<std::uint64_t>& mask_scratch,
+                         std::vector<std::uint8_t>& color_scratch) {
+  constexpr int words = 4;
+  const std::size_t m = u.size(), cs = static_cast<std::size_t>(size);
+  const std::size_t nch = (m + cs - 1) / cs;
+  mask_scratch.assign(static_cast<std::size_t>(nvert) * words, 0);
+  color_scratch.resize(nch);
+  int ncolor = 0;
+  for (std::size_t ch = 0; ch < nch; ++ch) {
+    const std::size_t e0 = ch * cs, e1 = std::min(m, e0 + cs);
+    std::uint64_t used[words] = {0, 0, 0, 0};
+    for (std::size_t e = e0; e < e1; ++e)
+      for (const std::size_t p :
+           {static_cast<std::size_t>(u[e]) * words, static_cast<std::size_t>(v[e]) * words})
+        for (int w = 0; w < words; ++w) used[w] |= mask_scratch[p + static_cast<std::size_t>(w)];
+    int c = -1;
+    for (int w = 0; w < words && c < 0; ++w)
+      if (~used[w]) c = w * 64 + __builtin_ctzll(~used[w]);
+    if (c < 0) return false;
+    const std::uint64_t bit = std::uint64_t{1} << (c % 64);
+    for (std::size_t e = e0; e < e1; ++e) {
+      mask_scratch[static_cast<std::size_t>(u[e]) * words + static_cast<std::size_t>(c / 64)] |=
+          bit;
+      mask_scratch[static_cast<std::size_t>(v[e]) * words + static_cast<std::size_t>(c / 64)] |=
+          bit;
+    }
+    color_scratch[ch] = static_cast<std::uint8_t>(c);
+    ncolor = std::max(ncolor, c + 1);
+  }
+  offset.assign(static_cast<std::size_t>(ncolor) + 1, 0);
+  for (std::size_t ch = 0; ch < nch; ++ch)
+    ++offset[static_cast<std::size_t>(color_scratch[ch]) + 1];
+  for (int c = 0; c < ncolor; ++c)
+    offset[static_cast<std::size_t>(c) + 1] += offset[static_cast<std::size_t>(c)];
+  order.resize(nch);
+  std::vector<index_t> fill(offset.begin(), offset.end() - 1);
+  for (std::size_t ch = 0; ch < nch; ++ch)
+    order[static_cast<std::size_t>(fill[color_scratch[ch]]++)] = static_cast<index_t>(ch);
+  return true;
 }
 
 }  // namespace icedem

@@ -8,11 +8,15 @@
 #include <concepts>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/types.hpp"
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 namespace icedem {
 
@@ -78,25 +82,43 @@ class CellList {
     out.nbr.clear();
     if (n < 2) return;
     bin(x, r, skin);
-    // pass 1: count partners per row; pass 2: fill. Each row is independent, so the result is
-    // the same for any thread count.
-    row_count_.assign(static_cast<std::size_t>(n), 0);
-    ICEDEM_OMP_FOR(n)
-    for (index_t i = 0; i < n; ++i) {
-      index_t c = 0;
-      visit(x, r, skin, i, [&](index_t) { ++c; });
-      row_count_[static_cast<std::size_t>(i)] = c;
+    // one pass: each thread takes a contiguous range of rows into its own buffer, and the
+    // buffers are joined in row order, so the list is the same for any thread count
+    int nt = 1;
+#if defined(_OPENMP)
+    nt = n >= parallel_threshold ? omp_get_max_threads() : 1;
+#endif
+    if (static_cast<int>(buf_.size()) < nt) buf_.resize(static_cast<std::size_t>(nt));
+    row_count_.resize(static_cast<std::size_t>(n));
+    int used = 1;
+#if defined(_OPENMP)
+#pragma omp parallel num_threads(nt) if (nt > 1)
+#endif
+    {
+      int t = 0, tn = 1;
+#if defined(_OPENMP)
+      t = omp_get_thread_num(), tn = omp_get_num_threads();
+#pragma omp single
+      used = tn;
+#endif
+      const index_t i0 = row_begin(n, t, tn), i1 = row_begin(n, t + 1, tn);
+      auto& buf = buf_[static_cast<std::size_t>(t)];
+      buf.clear();
+      for (index_t i = i0; i < i1; ++i) {
+        const std::size_t before = buf.size();
+        visit(x, r, skin, i, buf);
+        std::sort(buf.begin() + static_cast<std::ptrdiff_t>(before), buf.end());
+        row_count_[static_cast<std::size_t>(i)] = static_cast<index_t>(buf.size() - before);
+      }
     }
     for (index_t i = 0; i < n; ++i)
       out.offset[static_cast<std::size_t>(i) + 1] =
           out.offset[static_cast<std::size_t>(i)] + row_count_[static_cast<std::size_t>(i)];
     out.nbr.resize(static_cast<std::size_t>(out.offset.back()));
-    ICEDEM_OMP_FOR(n)
-    for (index_t i = 0; i < n; ++i) {
-      auto* row = out.nbr.data() + out.offset[static_cast<std::size_t>(i)];
-      index_t c = 0;
-      visit(x, r, skin, i, [&](index_t j) { row[c++] = j; });
-      std::sort(row, row + c);
+    for (int t = 0; t < used; ++t) {
+      const auto& buf = buf_[static_cast<std::size_t>(t)];
+      std::copy(buf.begin(), buf.end(),
+                out.nbr.begin() + out.offset[static_cast<std::size_t>(row_begin(n, t, used))]);
     }
   }
 
@@ -116,11 +138,10 @@ class CellList {
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(static_cast<double>(hi[k]) - static_cast<double>(lo[k])) ||
           !std::isfinite(h) || !(h > 0))
-        throw SimulationError("cell list: particles span " +
-                              std::to_string(static_cast<double>(hi[k]) -
-                                             static_cast<double>(lo[k])) +
-                              " m with a cell of " + std::to_string(h) +
-                              " m: the domain cannot be binned");
+        throw SimulationError(
+            "cell list: particles span " +
+            std::to_string(static_cast<double>(hi[k]) - static_cast<double>(lo[k])) +
+            " m with a cell of " + std::to_string(h) + " m: the domain cannot be binned");
     for (;;) {
       // count in double first: an extent of many cells must not overflow the integer dims
       double cells = 1, dk[3];
@@ -139,11 +160,10 @@ class CellList {
     ncell_ = dim_[0] * dim_[1] * dim_[2];
     cell_of_.resize(static_cast<std::size_t>(n));
     start_.assign(static_cast<std::size_t>(ncell_) + 1, 0);
-    for (index_t i = 0; i < n; ++i) {
-      const std::int64_t c = cell_index(x.col(i));
-      cell_of_[static_cast<std::size_t>(i)] = c;
-      ++start_[static_cast<std::size_t>(c) + 1];
-    }
+    ICEDEM_OMP_FOR(n)
+    for (index_t i = 0; i < n; ++i) cell_of_[static_cast<std::size_t>(i)] = cell_index(x.col(i));
+    for (index_t i = 0; i < n; ++i)
+      ++start_[static_cast<std::size_t>(cell_of_[static_cast<std::size_t>(i)]) + 1];
     for (std::int64_t c = 0; c < ncell_; ++c)
       start_[static_cast<std::size_t>(c) + 1] += start_[static_cast<std::size_t>(c)];
     sorted_.resize(static_cast<std::size_t>(n));
@@ -151,6 +171,24 @@ class CellList {
     for (index_t i = 0; i < n; ++i)
       sorted_[static_cast<std::size_t>(
           fill_[static_cast<std::size_t>(cell_of_[static_cast<std::size_t>(i)])]++)] = i;
+    auto& xs = sorted_store<S>(xs_d_, xs_f_);
+    auto& rs = sorted_store<S>(rs_d_, rs_f_);
+    xs.resize(3 * static_cast<std::size_t>(n));
+    rs.resize(static_cast<std::size_t>(n));
+    ICEDEM_OMP_FOR(n)
+    for (index_t si = 0; si < n; ++si) {
+      const auto s = static_cast<std::size_t>(si);
+      const index_t i = sorted_[s];
+      xs[3 * s] = x(0, i), xs[3 * s + 1] = x(1, i), xs[3 * s + 2] = x(2, i);
+      rs[s] = r[i];
+    }
+  }
+  template <class S>
+  static std::vector<S>& sorted_store(std::vector<double>& d, std::vector<float>& f) {
+    if constexpr (std::is_same_v<S, float>)
+      return f;
+    else
+      return d;
   }
 
   std::int64_t coord(double v, int k) const {
@@ -164,31 +202,62 @@ class CellList {
            coord(static_cast<double>(p[0]), 0);
   }
 
-  template <class S, class F>
-  void visit(const Mat3X<S>& x, const ArrayX<S>& r, S skin, index_t i, F&& emit) const {
-    const auto xi = x.col(i);
-    std::int64_t c[3];
-    for (int k = 0; k < 3; ++k) c[k] = coord(static_cast<double>(xi[k]), k);
-    for (std::int64_t cz = std::max<std::int64_t>(c[2] - 1, 0);
-         cz <= std::min(c[2] + 1, dim_[2] - 1); ++cz)
-      for (std::int64_t cy = std::max<std::int64_t>(c[1] - 1, 0);
-           cy <= std::min(c[1] + 1, dim_[1] - 1); ++cy)
-        for (std::int64_t cx = std::max<std::int64_t>(c[0] - 1, 0);
-             cx <= std::min(c[0] + 1, dim_[0] - 1); ++cx) {
-          const auto cell = static_cast<std::size_t>((cz * dim_[1] + cy) * dim_[0] + cx);
-          for (index_t s = start_[cell]; s < start_[cell + 1]; ++s) {
-            const index_t j = sorted_[static_cast<std::size_t>(s)];
-            if (j <= i) continue;
-            const S cut = r[i] + r[j] + skin;
-            if ((x.col(j) - xi).squaredNorm() < cut * cut) emit(j);
-          }
+  static index_t row_begin(index_t n, int t, int tn) {
+    return static_cast<index_t>(static_cast<std::int64_t>(n) * t / tn);
+  }
+
+  /// Appends the partners j > i of particle i. The three cells of a row along x are consecutive
+  /// in the cell order, so each of the 9 rows around i is one contiguous range of the sorted
+  /// copies of positions and radii.
+  template <class S>
+  void visit(const Mat3X<S>& x, const ArrayX<S>& r, S skin, index_t i,
+             std::vector<index_t>& out) const {
+    const S xi0 = x(0, i), xi1 = x(1, i), xi2 = x(2, i), ri = r[i];
+    const std::int64_t c0 = coord(static_cast<double>(xi0), 0),
+                       c1 = coord(static_cast<double>(xi1), 1),
+                       c2 = coord(static_cast<double>(xi2), 2);
+    const std::int64_t x0 = std::max<std::int64_t>(c0 - 1, 0), x1 = std::min(c0 + 1, dim_[0] - 1);
+    const S* xs = sorted_x<S>().data();
+    const S* rs = sorted_r<S>().data();
+    for (std::int64_t cz = std::max<std::int64_t>(c2 - 1, 0); cz <= std::min(c2 + 1, dim_[2] - 1);
+         ++cz)
+      for (std::int64_t cy = std::max<std::int64_t>(c1 - 1, 0); cy <= std::min(c1 + 1, dim_[1] - 1);
+           ++cy) {
+        const std::int64_t base = (cz * dim_[1] + cy) * dim_[0];
+        const index_t s0 = start_[static_cast<std::size_t>(base + x0)],
+                      s1 = start_[static_cast<std::size_t>(base + x1) + 1];
+        for (index_t s = s0; s < s1; ++s) {
+          const index_t j = sorted_[static_cast<std::size_t>(s)];
+          const auto su = static_cast<std::size_t>(s);
+          const S d0 = xs[3 * su] - xi0, d1 = xs[3 * su + 1] - xi1, d2 = xs[3 * su + 2] - xi2;
+          const S cut = ri + rs[su] + skin;
+          if (j > i && d0 * d0 + d1 * d1 + d2 * d2 < cut * cut) out.push_back(j);
         }
+      }
+  }
+
+  template <class S>
+  [[nodiscard]] const std::vector<S>& sorted_x() const {
+    if constexpr (std::is_same_v<S, float>)
+      return xs_f_;
+    else
+      return xs_d_;
+  }
+  template <class S>
+  [[nodiscard]] const std::vector<S>& sorted_r() const {
+    if constexpr (std::is_same_v<S, float>)
+      return rs_f_;
+    else
+      return rs_d_;
   }
 
   double h_ = 1, lo_[3] = {0, 0, 0};
   std::int64_t dim_[3] = {1, 1, 1}, ncell_ = 0;
   std::vector<std::int64_t> cell_of_;
   std::vector<index_t> start_, fill_, sorted_, row_count_;
+  std::vector<std::vector<index_t>> buf_;  // per-thread rows (kept: no allocation per rebuild)
+  std::vector<double> xs_d_, rs_d_;        // positions and radii in cell order
+  std::vector<float> xs_f_, rs_f_;
 };
 
 /// No pair search: for scenes without particle-particle contacts.

@@ -37,8 +37,13 @@ struct LocalDamping {
   }
   template <class S>
   ICEDEM_INLINE void apply(Vec3<S>& f, const Vec3<S>& v, S /*mass*/) const noexcept {
-    // branch-free: velocity signs are unpredictable
-    f.array() -= static_cast<S>(alpha) * f.array().abs() * v.array().sign();
+    // branch-free (velocity signs are unpredictable) and written out: Eigen's abs() * sign()
+    // expression cost 70 ns per particle-step against 40 for this (docs/performance.md)
+    const S a = static_cast<S>(alpha);
+    for (int k = 0; k < 3; ++k) {
+      const S sgn = static_cast<S>(static_cast<int>(S(0) < v[k]) - static_cast<int>(v[k] < S(0)));
+      f[k] -= a * std::abs(f[k]) * sgn;
+    }
   }
   /// Kick with the damped load; returns the damping work over the kick (mean velocity).
   template <class S>

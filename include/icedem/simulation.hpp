@@ -74,6 +74,10 @@ class Simulation {
   using structure_type = Structure<S, Contact>;
   static constexpr bool bonded = Bond::has_bonds;
   static constexpr bool contacts_on = !is_null_contact<Contact> && Broadphase::finds_pairs;
+  /// Bonds per chunk of the bond colouring (docs/performance.md: 512 keeps the colours few and
+  /// a chunk's particles in cache) and per vectorised batch (its buffers fit in L1).
+  static constexpr index_t bond_chunk = 512;
+  static constexpr int bond_batch = 64;
 
   Simulation(ParticleStore<S> particles, Contact contact = {}, Bond bond = {},
              Broadphase broadphase = {}, Body body = {}, Damping damping = {},
@@ -1073,7 +1077,16 @@ class Simulation {
         bs_.adj[static_cast<std::size_t>(
             fill[static_cast<std::size_t>(bs_.b[static_cast<std::size_t>(k)])]++)] = k;
       }
-      color_pairs(n, bs_.a, bs_.b, bs_.color_offset, bs_.order, mask_, colors_);
+      // chunks of consecutive bonds (packings create them in spatial order, so a chunk touches
+      // a compact group of particles and few chunks conflict); smaller chunks if the order is
+      // so scattered that 256 colours do not suffice
+      for (index_t cs : {bond_chunk, index_t{64}, index_t{8}, index_t{1}}) {
+        bs_.chunk_size = cs;
+        if (color_chunks(n, bs_.a, bs_.b, cs, bs_.chunk_color_offset, bs_.chunk_order, mask_,
+                         colors_))
+          break;
+        if (cs == 1) throw SimulationError("bond colouring: more than 256 colours");
+      }
       const auto& sc = bond_.p.scatter;
       if (sc.kind != StrengthScatter::Kind::none && bs_.scale_n.size() != m) {
         Rng rng(sc.seed);
@@ -1244,43 +1257,93 @@ class Simulation {
   }
 
   void bond_stage(S dt) {
-    const index_t ncol = static_cast<index_t>(bs_.color_offset.size()) - 1;
+    const index_t ncol = static_cast<index_t>(bs_.chunk_color_offset.size()) - 1;
     index_t broken = 0;
     const S beta = static_cast<S>(bond_.p.moment_factor);
     const bool absn = bond_.p.tensile_uses_abs_normal;
     const bool scaled = bs_.scale_n.size() == bs_.size() && bs_.size() > 0;
-    pending_.resize(static_cast<std::size_t>(bs_.size()));
+    const index_t m = bs_.size(), cs = bs_.chunk_size;
+    pending_.resize(static_cast<std::size_t>(m));
     for (index_t c = 0; c < ncol; ++c) {
-      const index_t b0 = bs_.color_offset[static_cast<std::size_t>(c)],
-                    b1 = bs_.color_offset[static_cast<std::size_t>(c) + 1];
+      const index_t q0 = bs_.chunk_color_offset[static_cast<std::size_t>(c)],
+                    q1 = bs_.chunk_color_offset[static_cast<std::size_t>(c) + 1];
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : broken) if (b1 - b0 >= parallel_threshold)
+#pragma omp parallel for schedule(static) reduction(+ : broken) if ((q1 - q0) * cs >= parallel_threshold)
 #endif
-      for (index_t q = b0; q < b1; ++q) {
-        const index_t k = bs_.order[static_cast<std::size_t>(q)];
+      for (index_t q = q0; q < q1; ++q) {
+        const index_t ch = bs_.chunk_order[static_cast<std::size_t>(q)];
+        const index_t k0 = ch * cs, k1 = std::min(m, k0 + cs);
+        broken += bond_chunk_update(k0, k1, dt, beta, absn, scaled);
+      }
+    }
+    pending_count_ = broken;
+  }
+
+  /// Bonds [k0, k1) in order, in batches: gather, the vectorised update, then the scatter and
+  /// the breakage check bond by bond. Returns the number of bonds marked to break.
+  index_t bond_chunk_update(index_t k0, index_t k1, S dt, S beta, bool absn, bool scaled) {
+    BondBatch<S, bond_batch> B;
+    index_t idx[bond_batch];
+    index_t broken = 0;
+    for (index_t k = k0; k < k1;) {
+      int nb = 0;
+      for (; k < k1 && nb < bond_batch; ++k) {
         const auto ku = static_cast<std::size_t>(k);
         pending_[ku] = 0;
         if (!bs_.intact[ku]) continue;
         const index_t a = bs_.a[ku], b = bs_.b[ku];
-        const BondKinematics<S> kin{p_.x.col(a),     p_.x.col(b),     p_.v.col(a),  p_.v.col(b),
-                                    p_.omega.col(a), p_.omega.col(b), p_.radius[a], p_.radius[b]};
-        const BondSection<S> sec = BondSection<S>::of(bs_.rbar[k]);
-        const S kn = bs_.knbar[k], ks = bs_.ksbar[k];
-        const auto u =
-            parallel_bond_update<S>(kin, bs_.loads(k), bs_.n_prev.col(k), bs_.L0[k], kn * sec.area,
-                                    ks * sec.area, ks * sec.polar, kn * sec.inertia, dt);
-        bs_.fn[k] = u.loads.fn;
-        bs_.fs.col(k) = u.loads.fs;
-        bs_.mt[k] = u.loads.mt;
-        bs_.mb.col(k) = u.loads.mb;
-        bs_.n_prev.col(k) = u.n;
-        p_.f.col(a) -= u.force_b;
-        p_.f.col(b) += u.force_b;
-        p_.torque.col(a) += u.torque_a;
-        p_.torque.col(b) += u.torque_b;
+        const S* xa = p_.x.col(a).data();
+        const S* xb = p_.x.col(b).data();
+        const S* va = p_.v.col(a).data();
+        const S* vb = p_.v.col(b).data();
+        const S* wa = p_.omega.col(a).data();
+        const S* wb = p_.omega.col(b).data();
+        const S* fs = bs_.fs.col(k).data();
+        const S* mb = bs_.mb.col(k).data();
+        const S* np = bs_.n_prev.col(k).data();
+        B.dx[nb] = xb[0] - xa[0], B.dy[nb] = xb[1] - xa[1], B.dz[nb] = xb[2] - xa[2];
+        B.vax[nb] = va[0], B.vay[nb] = va[1], B.vaz[nb] = va[2];
+        B.vbx[nb] = vb[0], B.vby[nb] = vb[1], B.vbz[nb] = vb[2];
+        B.wax[nb] = wa[0], B.way[nb] = wa[1], B.waz[nb] = wa[2];
+        B.wbx[nb] = wb[0], B.wby[nb] = wb[1], B.wbz[nb] = wb[2];
+        B.ra[nb] = p_.radius[a], B.rb[nb] = p_.radius[b];
+        B.L0[nb] = bs_.L0[k], B.rbar[nb] = bs_.rbar[k];
+        B.knbar[nb] = bs_.knbar[k], B.ksbar[nb] = bs_.ksbar[k];
+        B.fsx[nb] = fs[0], B.fsy[nb] = fs[1], B.fsz[nb] = fs[2];
+        B.mbx[nb] = mb[0], B.mby[nb] = mb[1], B.mbz[nb] = mb[2];
+        B.mt[nb] = bs_.mt[k];
+        B.nx[nb] = np[0], B.ny[nb] = np[1], B.nz[nb] = np[2];
+        idx[nb++] = k;
+      }
+      parallel_bond_update_batch(B, nb, dt, beta, absn);
+      for (int j = 0; j < nb; ++j) {
+        const index_t kk = idx[j];
+        const auto ku = static_cast<std::size_t>(kk);
+        const index_t a = bs_.a[ku], b = bs_.b[ku];
+        bs_.fn[kk] = B.fn[j];
+        bs_.mt[kk] = B.mt[j];
+        S* fs = bs_.fs.col(kk).data();
+        S* mb = bs_.mb.col(kk).data();
+        S* np = bs_.n_prev.col(kk).data();
+        fs[0] = B.fsx[j], fs[1] = B.fsy[j], fs[2] = B.fsz[j];
+        mb[0] = B.mbx[j], mb[1] = B.mby[j], mb[2] = B.mbz[j];
+        np[0] = B.nx[j], np[1] = B.ny[j], np[2] = B.nz[j];
+        S* fa = p_.f.col(a).data();
+        S* fb = p_.f.col(b).data();
+        S* ta = p_.torque.col(a).data();
+        S* tb = p_.torque.col(b).data();
+        fa[0] -= B.Fx[j], fa[1] -= B.Fy[j], fa[2] -= B.Fz[j];
+        fb[0] += B.Fx[j], fb[1] += B.Fy[j], fb[2] += B.Fz[j];
+        ta[0] += B.tax[j], ta[1] += B.tay[j], ta[2] += B.taz[j];
+        tb[0] += B.tbx[j], tb[1] += B.tby[j], tb[2] += B.tbz[j];
         if constexpr (Bond::breakage_type::can_break) {
-          const auto st = bond_stress(sec, u.loads, beta, absn);
-          const auto chk = scaled ? bond_.breakage.check(st, bs_.scale_n[k], bs_.scale_s[k])
+          BondStress<S> st;
+          st.sigma_normal = B.sig_n[j];
+          st.sigma_bending = B.sig_b[j];
+          st.tau_shear = B.tau_s[j];
+          st.tau_twist = B.tau_t[j];
+          st.compression = B.comp[j];
+          const auto chk = scaled ? bond_.breakage.check(st, bs_.scale_n[kk], bs_.scale_s[kk])
                                   : bond_.breakage.check(st);
           if (chk.broken()) {
             pending_[ku] = static_cast<std::uint8_t>(chk.mode);
@@ -1289,7 +1352,7 @@ class Simulation {
         }
       }
     }
-    pending_count_ = broken;
+    return broken;
   }
 
   void commit_breaks() {

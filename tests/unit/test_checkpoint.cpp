@@ -58,7 +58,9 @@ void check_restart(const std::vector<std::int64_t>& stops, std::int64_t total) {
     sim.run(stop - done, dt);
     done = stop;
     if (cracks_at_first_stop == 0) cracks_at_first_stop = sim.cracks().size();
-    const fs::path file = out_dir() / "restart.ickp";
+    // one file per scalar and integrator: ctest -j runs the test cases as parallel processes
+    const fs::path file = out_dir() / (std::string("restart_") + I::name + "_" +
+                                       (sizeof(S) == 4 ? "float" : "double") + ".ickp");
     sim.save_checkpoint(file);
     auto fresh = scenes::crushed_block<S, I>();  // a new process would build the same scene
     fresh.options().track_energy = true;
