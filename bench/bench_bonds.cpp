@@ -169,6 +169,50 @@ BENCHMARK(BM_ParallelBondUpdate)
     ->ComputeStatistics("min", min_of)
     ->Unit(benchmark::kMicrosecond);
 
+// BM_ParallelBondUpdateBatch: the vectorised kernel alone (parallel_bond_update_batch, which
+// also computes the peripheral stresses) on one batch of 64 bonds held in L1, the same inputs as
+// above; the baseline is BM_ParallelBondUpdate (one bond at a time, no stresses).
+void BM_ParallelBondUpdateBatch(benchmark::State& state) {
+  constexpr int n = 64;
+  icedem::BondBatch<double, n> B;
+  icedem::Rng rng(3);
+  for (int j = 0; j < n; ++j) {
+    icedem::Vec3<double> u(rng.normal(), rng.normal(), rng.normal());
+    u.normalize();
+    icedem::Vec3<double> t(rng.normal(), rng.normal(), rng.normal());
+    const icedem::Vec3<double> np = (u + 1e-4 * t).normalized();
+    B.dx[j] = 0.1 * u[0], B.dy[j] = 0.1 * u[1], B.dz[j] = 0.1 * u[2];
+    B.nx[j] = np[0], B.ny[j] = np[1], B.nz[j] = np[2];
+    B.vax[j] = rng.uniform(-0.01, 0.01), B.vay[j] = rng.uniform(-0.01, 0.01);
+    B.vaz[j] = rng.uniform(-0.01, 0.01), B.vbx[j] = rng.uniform(-0.01, 0.01);
+    B.vby[j] = rng.uniform(-0.01, 0.01), B.vbz[j] = rng.uniform(-0.01, 0.01);
+    B.wax[j] = rng.uniform(-0.1, 0.1), B.way[j] = rng.uniform(-0.1, 0.1);
+    B.waz[j] = rng.uniform(-0.1, 0.1), B.wbx[j] = rng.uniform(-0.1, 0.1);
+    B.wby[j] = rng.uniform(-0.1, 0.1), B.wbz[j] = rng.uniform(-0.1, 0.1);
+    B.ra[j] = B.rb[j] = B.rbar[j] = 0.05;
+    B.L0[j] = 0.1 * (1.0 + rng.uniform(-1e-6, 1e-6));
+    B.knbar[j] = 1e8 / (icedem::pi * 0.05 * 0.05), B.ksbar[j] = B.knbar[j] / 4;
+    B.fsx[j] = rng.uniform(-10.0, 10.0), B.fsy[j] = rng.uniform(-10.0, 10.0);
+    B.fsz[j] = rng.uniform(-10.0, 10.0), B.mbx[j] = rng.uniform(-0.1, 0.1);
+    B.mby[j] = rng.uniform(-0.1, 0.1), B.mbz[j] = rng.uniform(-0.1, 0.1);
+    B.mt[j] = rng.uniform(-0.1, 0.1);
+  }
+  const icedem::BondBatch<double, n> start = B;
+  for (auto _ : state) {
+    // the loads and normals are updated in place; restart from the same inputs every 64 calls
+    // so that they stay bounded (the copy is part of the timed loop: ~3 % of it)
+    for (int rep = 0; rep < 64; ++rep) {
+      icedem::parallel_bond_update_batch(B, n, 1e-5, 1.0, false);
+      benchmark::DoNotOptimize(B.tbz);
+    }
+    B = start;
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * 64 * n);
+  state.counters["per_bond"] = per_item(64.0 * n);
+}
+BENCHMARK(BM_ParallelBondUpdateBatch)->UseRealTime()->ComputeStatistics("min", min_of);
+
 }  // namespace
 
 BENCHMARK_MAIN();

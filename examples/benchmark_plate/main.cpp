@@ -11,6 +11,7 @@
 // stdout: the JSON summary (last line), also written to <out>/summary.json.
 // stderr: progress (unless --quiet). Bad input: exit status 2 and one line on stderr.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -26,10 +27,98 @@ namespace {
 using icedem::cli::Json;
 using icedem::cli::Options;
 
+/// Resident memory now [MiB] (Linux /proc/self/statm; -1 elsewhere).
+double current_rss_mib() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return -1;
+  long pages_total = 0, pages_resident = 0;
+  const int got = std::fscanf(f, "%ld %ld", &pages_total, &pages_resident);
+  std::fclose(f);
+  if (got != 2) return -1;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+         (1024.0 * 1024.0);
+}
+
 double peak_rss_mib() {
   rusage u{};
   if (getrusage(RUSAGE_SELF, &u) != 0) return -1;
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+/// What the plate did, for comparing scalars: the mean displacement of the particles from the
+/// lattice and the net x-force the bonds put on the driven strip at the end.
+template <class Sim>
+void add_state(Json& j, const Sim& sim, const icedem::plate::Spec& spec) {
+  const auto& p = sim.particles();
+  double disp = 0, strip = 0;
+  for (long iz = 0; iz < spec.nz; ++iz)
+    for (long iy = 0; iy < spec.ny; ++iy)
+      for (long ix = 0; ix < spec.nx; ++ix) {
+        const auto i = spec.index(ix, iy, iz);
+        const Eigen::Vector3d x0(static_cast<double>(ix) * spec.diameter,
+                                 static_cast<double>(iy) * spec.diameter,
+                                 static_cast<double>(iz) * spec.diameter);
+        disp += (p.x.col(i).template cast<double>() - x0).norm();
+        if (ix == spec.nx - 1 && spec.in_strip(iy)) strip += static_cast<double>(p.f(0, i));
+      }
+  j.set("mean_displacement_m", disp / static_cast<double>(p.size()));
+  j.set("strip_force_x_n", strip);
+}
+
+template <class S>
+int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps, bool quiet,
+              const std::filesystem::path& out) {
+  icedem::cli::Stopwatch setup_clock;
+  auto sim = icedem::plate::make_standard<S>(spec);
+  // --restart: the run continues from the checkpoint's step up to --steps in all
+  const long long start = icedem::cli::apply_checkpointing(o, sim, out);
+  sim.check_timestep(static_cast<S>(spec.dt));  // SimulationError (exit 1) above the limit
+  sim.initialize();
+  const double setup_s = setup_clock.seconds();
+  const double rss_setup = current_rss_mib();
+  const auto n = sim.particles().size();
+  const auto bonds = sim.bonds().size();
+  if (!quiet)
+    std::cerr << "benchmark_plate: " << n << " particles, " << bonds << " bonds, " << steps
+              << " steps of " << spec.dt << " s, " << icedem::max_threads() << " threads, "
+              << (sizeof(S) == 4 ? "float" : "double") << " (set-up " << setup_s << " s)\n";
+
+  const long long every = steps >= 10 ? steps / 10 : 1;
+  icedem::cli::Stopwatch clock;
+  for (long long k = start; k < steps; ++k) {
+    sim.step(static_cast<S>(spec.dt));
+    if (!quiet && (k + 1) % every == 0)
+      std::cerr << "  step " << (k + 1) << "/" << steps << ": " << clock.seconds() << " s, "
+                << (bonds - sim.bonds().count_intact()) << " bonds broken, "
+                << sim.active_contacts() << " contacts\n";
+  }
+  const double wall = clock.seconds();
+  const auto broken = bonds - sim.bonds().count_intact();
+
+  Json j;
+  j.set("particles", static_cast<long long>(n));
+  j.set("steps", steps);
+  j.set("wall_s", wall);
+  const double run_steps = static_cast<double>(std::max(1LL, steps - start));
+  j.set("ns_per_particle_step", wall * 1e9 / (static_cast<double>(n) * run_steps));
+  j.set("ns_per_bond_step", wall * 1e9 / (static_cast<double>(bonds) * run_steps));
+  j.set("restart_step", start);
+  j.set("bonds_broken", static_cast<long long>(broken));
+  j.set("bonds", static_cast<long long>(bonds));
+  j.set("contacts", static_cast<long long>(sim.active_contacts()));
+  j.set("rebuilds", static_cast<long long>(sim.rebuilds()));
+  j.set("threads", icedem::max_threads());
+  j.set("scalar", sizeof(S) == 4 ? "float" : "double");
+  j.set("dt", spec.dt);
+  j.set("setup_s", setup_s);
+  add_state(j, sim, spec);
+  j.set("state_hash", icedem::cli::hex64(sim.state_hash()));
+  j.set("rss_after_setup_mib", rss_setup);
+  j.set("rss_end_mib", current_rss_mib());
+  j.set("peak_rss_mib", peak_rss_mib());
+  std::filesystem::create_directories(out);
+  icedem::cli::finish(j, out);
+  return 0;
 }
 
 int run(int argc, char** argv) {
@@ -42,6 +131,7 @@ int run(int argc, char** argv) {
   o.add("steps", "2000", "time steps of 1e-5 s (>= 1)");
   o.add("threads", "0", "OpenMP threads; 0: OpenMP's default");
   o.add("out", "out/benchmark_plate", "output directory (summary.json)");
+  o.add("scalar", "double", "floating-point type of the whole simulation: double or float");
   o.flag("quiet", "no progress on stderr");
   icedem::cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
@@ -58,50 +148,11 @@ int run(int argc, char** argv) {
   spec.validate();  // particle-count cap: InputError, exit status 2
   if (threads > 0) icedem::set_threads(threads);
 
-  icedem::cli::Stopwatch setup_clock;
-  auto sim = icedem::plate::make(spec);
-  // --restart: the run continues from the checkpoint's step up to --steps in all
-  const long long start = icedem::cli::apply_checkpointing(o, sim, out);
-  sim.check_timestep(spec.dt);  // throws SimulationError (exit 1) if dt is above the stable limit
-  sim.initialize();
-  const double setup_s = setup_clock.seconds();
-  const auto n = sim.particles().size();
-  const auto bonds = sim.bonds().size();
-  if (!quiet)
-    std::cerr << "benchmark_plate: " << n << " particles, " << bonds << " bonds, " << steps
-              << " steps of " << spec.dt << " s, " << icedem::max_threads() << " threads (set-up "
-              << setup_s << " s)\n";
-
-  const long long every = steps >= 10 ? steps / 10 : 1;
-  icedem::cli::Stopwatch clock;
-  for (long long k = start; k < steps; ++k) {
-    sim.step(spec.dt);
-    if (!quiet && (k + 1) % every == 0)
-      std::cerr << "  step " << (k + 1) << "/" << steps << ": " << clock.seconds() << " s, "
-                << (bonds - sim.bonds().count_intact()) << " bonds broken, "
-                << sim.active_contacts() << " contacts\n";
-  }
-  const double wall = clock.seconds();
-  const auto broken = bonds - sim.bonds().count_intact();
-
-  Json j;
-  j.set("particles", static_cast<long long>(n));
-  j.set("steps", steps);
-  j.set("wall_s", wall);
-  const double run_steps = static_cast<double>(std::max(1LL, steps - start));
-  j.set("ns_per_particle_step", wall * 1e9 / (static_cast<double>(n) * run_steps));
-  j.set("restart_step", start);
-  j.set("bonds_broken", static_cast<long long>(broken));
-  j.set("bonds", static_cast<long long>(bonds));
-  j.set("contacts", static_cast<long long>(sim.active_contacts()));
-  j.set("rebuilds", static_cast<long long>(sim.rebuilds()));
-  j.set("threads", icedem::max_threads());
-  j.set("dt", spec.dt);
-  j.set("setup_s", setup_s);
-  j.set("peak_rss_mib", peak_rss_mib());
-  std::filesystem::create_directories(out);
-  icedem::cli::finish(j, out);
-  return 0;
+  const std::string scalar = o.str("scalar");
+  if (scalar == "float") return run_plate<float>(o, spec, steps, quiet, out);
+  if (scalar != "double")
+    throw icedem::cli::UsageError("--scalar = " + scalar + ": must be double or float");
+  return run_plate<double>(o, spec, steps, quiet, out);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // exit status 2 and one line on stderr naming the option.
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -379,6 +380,14 @@ inline void plot(const std::filesystem::path& script, const std::vector<std::str
   if (quiet) cmd += " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) std::cerr << "warning: plotting failed (" << cmd << ")\n";
+}
+
+/// state_hash as 16 hex digits (JSON numbers cannot hold 64 bits exactly).
+inline std::string hex64(std::uint64_t h) {
+  static const char* digits = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int k = 15; k >= 0; --k, h >>= 4) s[static_cast<std::size_t>(k)] = digits[h & 15u];
+  return s;
 }
 
 }  // namespace icedem::cli

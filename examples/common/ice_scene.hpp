@@ -577,12 +577,6 @@ RunResult run_ice(const IceScene& s, Sim& sim, const StepPlan& plan, LoadRecorde
   return r;
 }
 
-/// state_hash as 16 hex digits (JSON numbers cannot hold 64 bits exactly).
-inline std::string hex64(std::uint64_t h) {
-  static const char* digits = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int k = 15; k >= 0; --k, h >>= 4) s[static_cast<std::size_t>(k)] = digits[h & 15u];
-  return s;
-}
+using cli::hex64;
 
 }  // namespace icedem::scene

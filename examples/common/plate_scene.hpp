@@ -50,28 +50,32 @@ struct Spec {
   [[nodiscard]] bool in_strip(long iy) const { return iy >= ny / 2 - 5 && iy <= ny / 2 + 4; }
 };
 
-/// The policies of the plate. Damping and body force are the caller's (the null-policy
-/// comparison of bench_step: NoDamping against LocalDamping(0), NoBodyForce against zero gravity).
+/// The policies of the plate, in scalar S. Damping and body force are the caller's (the
+/// null-policy comparison of bench_step: NoDamping against LocalDamping(0), NoBodyForce against
+/// zero gravity).
+template <class S, class Damping = LocalDamping, class Body = NoBodyForce<S>>
+using PlateSimulationOf = Simulation<S, LinearContact<S>, ParallelBond<S, TensionShear<S>>,
+                                     CellList, Body, Damping, VelocityVerlet>;
 template <class Damping = LocalDamping, class Body = NoBodyForce<double>>
-using PlateSimulation =
-    Simulation<double, LinearContact<double>, ParallelBond<double, TensionShear<double>>, CellList,
-               Body, Damping, VelocityVerlet>;
+using PlateSimulation = PlateSimulationOf<double, Damping, Body>;
 
 /// The lattice with the fixed layer and the driven strip set.
-inline ParticleStore<double> particles(const Spec& s) {
+template <class S = double>
+ParticleStore<S> particles(const Spec& s) {
   s.validate();
   const double d = s.diameter;
-  std::vector<Vec3<double>> pos;
+  std::vector<Vec3<S>> pos;
   pos.reserve(static_cast<std::size_t>(s.particles()));
   for (long iz = 0; iz < s.nz; ++iz)
     for (long iy = 0; iy < s.ny; ++iy)
       for (long ix = 0; ix < s.nx; ++ix)
-        pos.emplace_back(static_cast<double>(ix) * d, static_cast<double>(iy) * d,
-                         static_cast<double>(iz) * d);
-  const std::vector<double> radii(pos.size(), s.radius());
-  ParticleStore<double> p;
-  p.append(pos, radii, s.density);
-  const Vec3<double> v(-s.indenter_speed, 0, 0);
+        pos.emplace_back(static_cast<S>(static_cast<double>(ix) * d),
+                         static_cast<S>(static_cast<double>(iy) * d),
+                         static_cast<S>(static_cast<double>(iz) * d));
+  const std::vector<S> radii(pos.size(), static_cast<S>(s.radius()));
+  ParticleStore<S> p;
+  p.append(pos, radii, static_cast<S>(s.density));
+  const Vec3<S> v(static_cast<S>(-s.indenter_speed), 0, 0);
   for (long iz = 0; iz < s.nz; ++iz)
     for (long iy = 0; iy < s.ny; ++iy) {
       p.set_fixed(s.index(0, iy, iz));
@@ -80,41 +84,54 @@ inline ParticleStore<double> particles(const Spec& s) {
   return p;
 }
 
-inline ParallelBond<double, TensionShear<double>> bond_policy(const Spec& s) {
+template <class S = double>
+ParallelBond<S, TensionShear<S>> bond_policy(const Spec& s) {
   const double area = pi * s.radius() * s.radius();
   ParallelBondParams bp;
   bp.kn_per_area = s.bond_kn / area;
   bp.stiffness_ratio = s.stiffness_ratio;
   bp.radius_multiplier = 1;
-  TensionShear<double>::params tp;
-  tp.tensile_strength = s.bond_strength_force / area;
-  tp.shear_strength = s.bond_strength_force / area;
-  return {bp, TensionShear<double>(tp)};
+  typename TensionShear<S>::params tp;
+  tp.tensile_strength = static_cast<S>(s.bond_strength_force / area);
+  tp.shear_strength = static_cast<S>(s.bond_strength_force / area);
+  return {bp, TensionShear<S>(tp)};
 }
 
-inline LinearContact<double> contact_law(const Spec& s) {
-  LinearContact<double>::params cp;
-  cp.kn = s.contact_kn;
-  cp.ks = s.contact_ks;
-  cp.friction = s.friction;
-  cp.restitution = s.restitution;
-  return LinearContact<double>(cp);
+template <class S = double>
+LinearContact<S> contact_law(const Spec& s) {
+  typename LinearContact<S>::params cp;
+  cp.kn = static_cast<S>(s.contact_kn);
+  cp.ks = static_cast<S>(s.contact_ks);
+  cp.friction = static_cast<S>(s.friction);
+  cp.restitution = static_cast<S>(s.restitution);
+  return LinearContact<S>(cp);
 }
 
-/// Builds the plate with the given damping policy and bonds every touching pair. The returned
-/// simulation has taken no step yet (the first step also builds the broadphase and checks dt).
-template <class Damping, class Body = NoBodyForce<double>>
-PlateSimulation<Damping, Body> make(const Spec& s, Damping damping, Body body = {},
-                                    SimulationOptions opt = {}) {
-  PlateSimulation<Damping, Body> sim(particles(s), contact_law(s), bond_policy(s), CellList{},
-                                     std::move(body), damping, VelocityVerlet{}, opt);
+/// Builds the plate in scalar S with the given damping policy and bonds every touching pair.
+/// The returned simulation has taken no step yet (the first step also builds the broadphase and
+/// checks dt).
+template <class S, class Damping, class Body = NoBodyForce<S>>
+PlateSimulationOf<S, Damping, Body> make_of(const Spec& s, Damping damping, Body body = {},
+                                            SimulationOptions opt = {}) {
+  PlateSimulationOf<S, Damping, Body> sim(particles<S>(s), contact_law<S>(s), bond_policy<S>(s),
+                                          CellList{}, std::move(body), damping, VelocityVerlet{},
+                                          opt);
   sim.bond_touching();
   return sim;
 }
+template <class Damping, class Body = NoBodyForce<double>>
+PlateSimulation<Damping, Body> make(const Spec& s, Damping damping, Body body = {},
+                                    SimulationOptions opt = {}) {
+  return make_of<double>(s, damping, std::move(body), opt);
+}
 
 /// The standard plate: Cundall local damping spec.damping.
+template <class S = double>
+PlateSimulationOf<S, LocalDamping> make_standard(const Spec& s, SimulationOptions opt = {}) {
+  return make_of<S>(s, LocalDamping(s.damping), NoBodyForce<S>{}, opt);
+}
 inline PlateSimulation<LocalDamping> make(const Spec& s, SimulationOptions opt = {}) {
-  return make(s, LocalDamping(s.damping), NoBodyForce<double>{}, opt);
+  return make_standard<double>(s, opt);
 }
 
 }  // namespace icedem::plate

@@ -39,11 +39,13 @@ template <class S>
 ICEDEM_INLINE BondStress<S> bond_stress(const BondSection<S>& sec, const BondLoads<S>& l, S beta,
                                         bool tensile_uses_abs_normal = false) {
   BondStress<S> st;
-  st.sigma_normal = (tensile_uses_abs_normal ? std::abs(l.fn) : l.fn) / sec.area;
-  st.sigma_bending = beta * std::sqrt(dot3(l.mb, l.mb)) * sec.rbar / sec.inertia;
-  st.tau_shear = std::sqrt(dot3(l.fs, l.fs)) / sec.area;
-  st.tau_twist = beta * std::abs(l.mt) * sec.rbar / sec.polar;
-  st.compression = -l.fn / sec.area;
+  // reciprocals once (divisions are the slow operations of the bond kernel)
+  const S ia = S(1) / sec.area, ri = sec.rbar / sec.inertia, rj = sec.rbar / sec.polar;
+  st.sigma_normal = (tensile_uses_abs_normal ? std::abs(l.fn) : l.fn) * ia;
+  st.sigma_bending = beta * std::sqrt(dot3(l.mb, l.mb)) * ri;
+  st.tau_shear = std::sqrt(dot3(l.fs, l.fs)) * ia;
+  st.tau_twist = beta * std::abs(l.mt) * rj;
+  st.compression = -l.fn * ia;
   return st;
 }
 
@@ -62,7 +64,7 @@ ICEDEM_INLINE Vec3<S> rotate_a_to_b(const Vec3<S>& v, const Vec3<S>& a, const Ve
   const Vec3<S> k = cross3(a, b);
   const S c = dot3(a, b);
   if (c < S(-0.999999)) return -v;  // a 180 degree flip in one step cannot happen physically
-  return v * c + cross3(k, v) + k * (dot3(k, v) / (S(1) + c));
+  return v * c + cross3(k, v) + k * (dot3(k, v) * (S(1) / (S(1) + c)));
 }
 /// Rotates v about unit n by the Cayley rotation of angle ~ phi (tan(phi'/2) = phi/2): exactly
 /// orthogonal, no trig; phi' - phi = -phi^3/12, 1e-13 rad per step at phi = 1e-4.
@@ -99,7 +101,7 @@ ICEDEM_INLINE BondUpdate<S> parallel_bond_update(const BondKinematics<S>& k,
   BondUpdate<S> u;
   const Vec3<S> d = k.xb - k.xa;
   const S L = std::sqrt(dot3(d, d));
-  const Vec3<S> n = d / L;
+  const Vec3<S> n = d * (S(1) / L);
   u.n = n;
   // carry the shear force and bending moment into the current frame
   const S spin = S(0.5) * dot3(Vec3<S>(k.wa + k.wb), n) * dt;
@@ -182,7 +184,8 @@ ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S d
   for (int j = 0; j < count; ++j) {
     const S dx = B.dx[j], dy = B.dy[j], dz = B.dz[j];
     const S L = B.len[j];
-    const S nx = dx / L, ny = dy / L, nz = dz / L;
+    const S il = S(1) / L;
+    const S nx = dx * il, ny = dy * il, nz = dz * il;
     const S wax = B.wax[j], way = B.way[j], waz = B.waz[j];
     const S wbx = B.wbx[j], wby = B.wby[j], wbz = B.wbz[j];
     const S spin = S(0.5) * ((wax + wbx) * nx + (way + wby) * ny + (waz + wbz) * nz) * dt;
@@ -194,12 +197,12 @@ ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S d
     // floating-point comparison under the default -ftrapping-math: keep is exactly 1 or 0,
     // keep = 0 turns the result into -v, and the divisor then stays near 1
     const S keep = S(0.5) + S(0.5) * std::copysign(S(1), c + S(0.999999));
-    const S inv1c = (S(1) + c) + (S(1) - keep);
+    const S q1c = S(1) / ((S(1) + c) + (S(1) - keep));
     // about n by spin (rotate_about, Cayley)
     const S t = S(0.5) * spin, dd = S(1) / (S(1) + t * t);
     const S cs = (S(1) - t * t) * dd, sn = S(2) * t * dd, omc = S(1) - cs;
     auto carry = [&](S vx, S vy, S vz, S& ox, S& oy, S& oz) {
-      const S kv = (kx * vx + ky * vy + kz * vz) / inv1c;
+      const S kv = (kx * vx + ky * vy + kz * vz) * q1c;
       S rx = vx * c + (ky * vz - kz * vy) + kx * kv;
       S ry = vy * c + (kz * vx - kx * vz) + ky * kv;
       S rz = vz * c + (kx * vy - ky * vx) + kz * kv;
@@ -259,17 +262,19 @@ ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S d
   }
   detail::sqrt_in_place(B.mb2, count);
   detail::sqrt_in_place(B.fs2, count);
-  // bond_stress
+  // bond_stress (rbar / polar = (rbar / inertia) / 2 exactly: polar = 2 inertia, and halving
+  // is exact in binary floating point)
   ICEDEM_SIMD
   for (int j = 0; j < count; ++j) {
     const S rbar = B.rbar[j], fn = B.fn[j];
     const S area = cpi * rbar * rbar;
-    const S inertia = area * rbar * rbar / S(4), polar = area * rbar * rbar / S(2);
-    B.sig_n[j] = (tensile_uses_abs_normal ? std::abs(fn) : fn) / area;
-    B.sig_b[j] = beta * B.mb2[j] * rbar / inertia;
-    B.tau_s[j] = B.fs2[j] / area;
-    B.tau_t[j] = beta * std::abs(B.mt[j]) * rbar / polar;
-    B.comp[j] = -fn / area;
+    const S inertia = area * rbar * rbar / S(4);
+    const S ia = S(1) / area, ri = rbar / inertia, rj = S(0.5) * ri;
+    B.sig_n[j] = (tensile_uses_abs_normal ? std::abs(fn) : fn) * ia;
+    B.sig_b[j] = beta * B.mb2[j] * ri;
+    B.tau_s[j] = B.fs2[j] * ia;
+    B.tau_t[j] = beta * std::abs(B.mt[j]) * rj;
+    B.comp[j] = -fn * ia;
   }
 }
 

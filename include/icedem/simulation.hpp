@@ -1087,6 +1087,7 @@ class Simulation {
           break;
         if (cs == 1) throw SimulationError("bond colouring: more than 256 colours");
       }
+      std::vector<std::uint64_t>().swap(mask_);
       const auto& sc = bond_.p.scatter;
       if (sc.kind != StrengthScatter::Kind::none && bs_.scale_n.size() != m) {
         Rng rng(sc.seed);
@@ -1168,6 +1169,11 @@ class Simulation {
         act_e_.push_back(static_cast<index_t>(q));
       }
       color_pairs(p_.size(), act_u_, act_v_, ccolor_offset_, corder_, mask_, colors_);
+      // the previous list and the colouring masks are scratch of the rebuild: free them (about
+      // 120 bytes per particle between rebuilds; docs/performance.md)
+      old_nl_ = NeighborList{};
+      old_hist_.resize(3, 0);
+      std::vector<std::uint64_t>().swap(mask_);
     }
     // structure candidates
     for (auto& s : st_) {
@@ -1282,6 +1288,28 @@ class Simulation {
   /// Bonds [k0, k1) in order, in batches: gather, the vectorised update, then the scatter and
   /// the breakage check bond by bond. Returns the number of bonds marked to break.
   index_t bond_chunk_update(index_t k0, index_t k1, S dt, S beta, bool absn, bool scaled) {
+    // raw pointers in locals: a store through a byte pointer (the pending flags) may alias
+    // anything, which would make the compiler reload every member's data pointer per bond
+    const index_t* const A = bs_.a.data();
+    const index_t* const Bp = bs_.b.data();
+    const std::uint8_t* const intact = bs_.intact.data();
+    std::uint8_t* const pend = pending_.data();
+    const S* const X = p_.x.data();
+    const S* const V = p_.v.data();
+    const S* const W = p_.omega.data();
+    const S* const R = p_.radius.data();
+    S* const F = p_.f.data();
+    S* const T = p_.torque.data();
+    S* const FN = bs_.fn.data();
+    S* const MT = bs_.mt.data();
+    S* const FS = bs_.fs.data();
+    S* const MB = bs_.mb.data();
+    S* const NP = bs_.n_prev.data();
+    const S* const L0 = bs_.L0.data();
+    const S* const RB = bs_.rbar.data();
+    const S* const KN = bs_.knbar.data();
+    const S* const KS = bs_.ksbar.data();
+    std::fill(pend + k0, pend + k1, std::uint8_t{0});
     BondBatch<S, bond_batch> B;
     index_t idx[bond_batch];
     index_t broken = 0;
@@ -1289,53 +1317,38 @@ class Simulation {
       int nb = 0;
       for (; k < k1 && nb < bond_batch; ++k) {
         const auto ku = static_cast<std::size_t>(k);
-        pending_[ku] = 0;
-        if (!bs_.intact[ku]) continue;
-        const index_t a = bs_.a[ku], b = bs_.b[ku];
-        const S* xa = p_.x.col(a).data();
-        const S* xb = p_.x.col(b).data();
-        const S* va = p_.v.col(a).data();
-        const S* vb = p_.v.col(b).data();
-        const S* wa = p_.omega.col(a).data();
-        const S* wb = p_.omega.col(b).data();
-        const S* fs = bs_.fs.col(k).data();
-        const S* mb = bs_.mb.col(k).data();
-        const S* np = bs_.n_prev.col(k).data();
-        B.dx[nb] = xb[0] - xa[0], B.dy[nb] = xb[1] - xa[1], B.dz[nb] = xb[2] - xa[2];
-        B.vax[nb] = va[0], B.vay[nb] = va[1], B.vaz[nb] = va[2];
-        B.vbx[nb] = vb[0], B.vby[nb] = vb[1], B.vbz[nb] = vb[2];
-        B.wax[nb] = wa[0], B.way[nb] = wa[1], B.waz[nb] = wa[2];
-        B.wbx[nb] = wb[0], B.wby[nb] = wb[1], B.wbz[nb] = wb[2];
-        B.ra[nb] = p_.radius[a], B.rb[nb] = p_.radius[b];
-        B.L0[nb] = bs_.L0[k], B.rbar[nb] = bs_.rbar[k];
-        B.knbar[nb] = bs_.knbar[k], B.ksbar[nb] = bs_.ksbar[k];
-        B.fsx[nb] = fs[0], B.fsy[nb] = fs[1], B.fsz[nb] = fs[2];
-        B.mbx[nb] = mb[0], B.mby[nb] = mb[1], B.mbz[nb] = mb[2];
-        B.mt[nb] = bs_.mt[k];
-        B.nx[nb] = np[0], B.ny[nb] = np[1], B.nz[nb] = np[2];
+        if (!intact[ku]) continue;
+        const auto a = 3 * static_cast<std::size_t>(A[ku]),
+                   b = 3 * static_cast<std::size_t>(Bp[ku]);
+        const auto k3 = 3 * ku;
+        B.dx[nb] = X[b] - X[a], B.dy[nb] = X[b + 1] - X[a + 1], B.dz[nb] = X[b + 2] - X[a + 2];
+        B.vax[nb] = V[a], B.vay[nb] = V[a + 1], B.vaz[nb] = V[a + 2];
+        B.vbx[nb] = V[b], B.vby[nb] = V[b + 1], B.vbz[nb] = V[b + 2];
+        B.wax[nb] = W[a], B.way[nb] = W[a + 1], B.waz[nb] = W[a + 2];
+        B.wbx[nb] = W[b], B.wby[nb] = W[b + 1], B.wbz[nb] = W[b + 2];
+        B.ra[nb] = R[a / 3], B.rb[nb] = R[b / 3];
+        B.L0[nb] = L0[ku], B.rbar[nb] = RB[ku], B.knbar[nb] = KN[ku], B.ksbar[nb] = KS[ku];
+        B.fsx[nb] = FS[k3], B.fsy[nb] = FS[k3 + 1], B.fsz[nb] = FS[k3 + 2];
+        B.mbx[nb] = MB[k3], B.mby[nb] = MB[k3 + 1], B.mbz[nb] = MB[k3 + 2];
+        B.mt[nb] = MT[ku];
+        B.nx[nb] = NP[k3], B.ny[nb] = NP[k3 + 1], B.nz[nb] = NP[k3 + 2];
         idx[nb++] = k;
       }
       parallel_bond_update_batch(B, nb, dt, beta, absn);
       for (int j = 0; j < nb; ++j) {
-        const index_t kk = idx[j];
-        const auto ku = static_cast<std::size_t>(kk);
-        const index_t a = bs_.a[ku], b = bs_.b[ku];
-        bs_.fn[kk] = B.fn[j];
-        bs_.mt[kk] = B.mt[j];
-        S* fs = bs_.fs.col(kk).data();
-        S* mb = bs_.mb.col(kk).data();
-        S* np = bs_.n_prev.col(kk).data();
-        fs[0] = B.fsx[j], fs[1] = B.fsy[j], fs[2] = B.fsz[j];
-        mb[0] = B.mbx[j], mb[1] = B.mby[j], mb[2] = B.mbz[j];
-        np[0] = B.nx[j], np[1] = B.ny[j], np[2] = B.nz[j];
-        S* fa = p_.f.col(a).data();
-        S* fb = p_.f.col(b).data();
-        S* ta = p_.torque.col(a).data();
-        S* tb = p_.torque.col(b).data();
-        fa[0] -= B.Fx[j], fa[1] -= B.Fy[j], fa[2] -= B.Fz[j];
-        fb[0] += B.Fx[j], fb[1] += B.Fy[j], fb[2] += B.Fz[j];
-        ta[0] += B.tax[j], ta[1] += B.tay[j], ta[2] += B.taz[j];
-        tb[0] += B.tbx[j], tb[1] += B.tby[j], tb[2] += B.tbz[j];
+        const auto ku = static_cast<std::size_t>(idx[j]);
+        const auto a = 3 * static_cast<std::size_t>(A[ku]),
+                   b = 3 * static_cast<std::size_t>(Bp[ku]);
+        const auto k3 = 3 * ku;
+        FN[ku] = B.fn[j];
+        MT[ku] = B.mt[j];
+        FS[k3] = B.fsx[j], FS[k3 + 1] = B.fsy[j], FS[k3 + 2] = B.fsz[j];
+        MB[k3] = B.mbx[j], MB[k3 + 1] = B.mby[j], MB[k3 + 2] = B.mbz[j];
+        NP[k3] = B.nx[j], NP[k3 + 1] = B.ny[j], NP[k3 + 2] = B.nz[j];
+        F[a] -= B.Fx[j], F[a + 1] -= B.Fy[j], F[a + 2] -= B.Fz[j];
+        F[b] += B.Fx[j], F[b + 1] += B.Fy[j], F[b + 2] += B.Fz[j];
+        T[a] += B.tax[j], T[a + 1] += B.tay[j], T[a + 2] += B.taz[j];
+        T[b] += B.tbx[j], T[b + 1] += B.tby[j], T[b + 2] += B.tbz[j];
         if constexpr (Bond::breakage_type::can_break) {
           BondStress<S> st;
           st.sigma_normal = B.sig_n[j];
@@ -1343,10 +1356,12 @@ class Simulation {
           st.tau_shear = B.tau_s[j];
           st.tau_twist = B.tau_t[j];
           st.compression = B.comp[j];
-          const auto chk = scaled ? bond_.breakage.check(st, bs_.scale_n[kk], bs_.scale_s[kk])
-                                  : bond_.breakage.check(st);
+          const auto chk =
+              scaled ? bond_.breakage.check(st, bs_.scale_n[static_cast<Eigen::Index>(ku)],
+                                            bs_.scale_s[static_cast<Eigen::Index>(ku)])
+                     : bond_.breakage.check(st);
           if (chk.broken()) {
-            pending_[ku] = static_cast<std::uint8_t>(chk.mode);
+            pend[ku] = static_cast<std::uint8_t>(chk.mode);
             ++broken;
           }
         }
