@@ -217,13 +217,13 @@ def plot_resolution(out):
     import matplotlib.pyplot as plt
     rows = read_rows(os.path.join(out, "resolution.csv"))
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for frac, mk in (("0.5", "o-"), ("0.25", "s--")):
+    for frac, mk, mk_max in (("0.5", "o-", "o:"), ("0.25", "s--", "s:")):
         rr = sorted([r for r in rows if r["timestep_fraction"] == frac], key=lambda r: -float(r["particle_diameter_m"]))
         if not rr:
             continue
         x = [float(r["spheres_through_thickness"]) for r in rr]
         ax.plot(x, [float(r["mean_peak_force_x_n"]) / 1e3 for r in rr], mk, label="mean peak, dt = %s dt_crit" % frac)
-        ax.plot(x, [float(r["peak_force_x_n"]) / 1e3 for r in rr], mk.replace("-", ":"), alpha=0.5,
+        ax.plot(x, [float(r["peak_force_x_n"]) / 1e3 for r in rr], mk_max, alpha=0.5,
                 label="max, dt = %s dt_crit" % frac)
     ax.set_xlabel("spheres through the ice thickness h / d")
     ax.set_ylabel("horizontal ice load [kN]")

@@ -47,34 +47,35 @@ struct VelocityVerlet {
   /// Loads at t are in p.f / p.torque: half kick, then drift to t + dt.
   template <class S, class D>
   IntegrationReport<S> before_forces(ParticleStore<S>& p, S dt, const D& damping) const {
-    double w = 0;
     const index_t n = p.size();
     const bool orient = p.has_orientation();
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : w) if (n >= parallel_threshold)
-#endif
-    for (index_t i = 0; i < n; ++i) {
-      const Motion m = p.motion[static_cast<std::size_t>(i)];
-      if (m == Motion::fixed) continue;
-      if (m == Motion::free) w += detail::kick(p, i, S(0.5) * dt, damping, KickPart::first_half);
-      p.x.col(i) += p.v.col(i) * dt;
-      if (orient)
-        detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
-                                   Vec3<S>(p.omega.col(i)), dt);
-    }
+    const double w =
+        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+          const auto i = static_cast<index_t>(ii);
+          const Motion m = p.motion[static_cast<std::size_t>(i)];
+          if (m == Motion::fixed) return 0.0;
+          double wi = 0;
+          if (m == Motion::free)
+            wi = detail::kick(p, i, S(0.5) * dt, damping, KickPart::first_half);
+          p.x.col(i) += p.v.col(i) * dt;
+          if (orient)
+            detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
+                                       Vec3<S>(p.omega.col(i)), dt);
+          return wi;
+        });
     return {w};
   }
   /// Loads at t + dt are known: second half kick.
   template <class S, class D>
   IntegrationReport<S> after_forces(ParticleStore<S>& p, S dt, const D& damping) const {
-    double w = 0;
     const index_t n = p.size();
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : w) if (n >= parallel_threshold)
-#endif
-    for (index_t i = 0; i < n; ++i)
-      if (p.motion[static_cast<std::size_t>(i)] == Motion::free)
-        w += detail::kick(p, i, S(0.5) * dt, damping, KickPart::second_half);
+    const double w =
+        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+          const auto i = static_cast<index_t>(ii);
+          return p.motion[static_cast<std::size_t>(i)] == Motion::free
+                     ? detail::kick(p, i, S(0.5) * dt, damping, KickPart::second_half)
+                     : 0.0;
+        });
     return {w};
   }
   /// First step: the same as any other.
@@ -96,21 +97,21 @@ struct Leapfrog {
   }
   template <class S, class D>
   IntegrationReport<S> after_forces(ParticleStore<S>& p, S dt, const D& damping) const {
-    double w = 0;
     const index_t n = p.size();
     const bool orient = p.has_orientation();
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : w) if (n >= parallel_threshold)
-#endif
-    for (index_t i = 0; i < n; ++i) {
-      const Motion m = p.motion[static_cast<std::size_t>(i)];
-      if (m == Motion::fixed) continue;
-      if (m == Motion::free) w += detail::kick(p, i, dt, damping, KickPart::full);
-      p.x.col(i) += p.v.col(i) * dt;
-      if (orient)
-        detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
-                                   Vec3<S>(p.omega.col(i)), dt);
-    }
+    const double w =
+        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+          const auto i = static_cast<index_t>(ii);
+          const Motion m = p.motion[static_cast<std::size_t>(i)];
+          if (m == Motion::fixed) return 0.0;
+          double wi = 0;
+          if (m == Motion::free) wi = detail::kick(p, i, dt, damping, KickPart::full);
+          p.x.col(i) += p.v.col(i) * dt;
+          if (orient)
+            detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
+                                       Vec3<S>(p.omega.col(i)), dt);
+          return wi;
+        });
     return {w};
   }
   /// First step from synchronous initial data (x_0, v_0, loads at x_0): a half kick to

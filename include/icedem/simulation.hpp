@@ -1111,13 +1111,12 @@ class Simulation {
     bool need = force || need_rebuild_ || skin_ == S(0) || x_build_.cols() != p_.x.cols();
     if (!need) {
       // Verlet criterion: max particle displacement + max structure displacement > skin / 2
-      S mx2 = 0;
       const index_t n = p_.size();
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(max : mx2) if (n >= parallel_threshold)
-#endif
-      for (index_t i = 0; i < n; ++i)
-        mx2 = std::max(mx2, (p_.x.col(i) - x_build_.col(i)).squaredNorm());
+      const S mx2 = parallel_max(
+          n >= parallel_threshold, 0, n, S(0), [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
+            return S((p_.x.col(static_cast<index_t>(i)) - x_build_.col(static_cast<index_t>(i)))
+                         .squaredNorm());
+          });
       S ms = 0;
       for (const auto& s : st_)
         ms = std::max(ms, (s.displacement - s.displacement_at_build).norm());
@@ -1240,9 +1239,10 @@ class Simulation {
     if (predict_velocity()) {
       vpred_.resize(3, p_.x.cols());
       const index_t n = p_.size();
-      ICEDEM_OMP_FOR(n)
-      for (index_t i = 0; i < n; ++i)
+      parallel_for(n >= parallel_threshold, 0, n, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+        const auto i = static_cast<index_t>(ii);
         vpred_.col(i) = p_.v.col(i) + (S(0.5) * dt * p_.inv_mass[i]) * p_.f.col(i);
+      });
     }
     p_.f.setZero();
     p_.torque.setZero();
@@ -1273,14 +1273,12 @@ class Simulation {
     for (index_t c = 0; c < ncol; ++c) {
       const index_t q0 = bs_.chunk_color_offset[static_cast<std::size_t>(c)],
                     q1 = bs_.chunk_color_offset[static_cast<std::size_t>(c) + 1];
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : broken) if ((q1 - q0) * cs >= parallel_threshold)
-#endif
-      for (index_t q = q0; q < q1; ++q) {
-        const index_t ch = bs_.chunk_order[static_cast<std::size_t>(q)];
-        const index_t k0 = ch * cs, k1 = std::min(m, k0 + cs);
-        broken += bond_chunk_update(k0, k1, dt, beta, absn, scaled);
-      }
+      broken += parallel_sum(static_cast<std::int64_t>(q1 - q0) * cs >= parallel_threshold, q0, q1,
+                             index_t{0}, [&](std::int64_t q) ICEDEM_LAMBDA_INLINE {
+                               const index_t ch = bs_.chunk_order[static_cast<std::size_t>(q)];
+                               const index_t k0 = ch * cs, k1 = std::min(m, k0 + cs);
+                               return bond_chunk_update(k0, k1, dt, beta, absn, scaled);
+                             });
     }
     pending_count_ = broken;
   }
@@ -1469,24 +1467,24 @@ class Simulation {
   template <bool Energy>
   void contact_stage(S dt) {
     const index_t ncol = static_cast<index_t>(ccolor_offset_.size()) - 1;
-    double el = 0, dv = 0, df = 0;
-    index_t active = 0;
+    StageSums tot;
     const bool compress_only = bonded && keep_compression();
     const bool pred = predict_velocity();
     for (index_t c = 0; c < ncol; ++c) {
       const index_t b0 = ccolor_offset_[static_cast<std::size_t>(c)],
                     b1 = ccolor_offset_[static_cast<std::size_t>(c) + 1];
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : el, dv, df, active) if (b1 - b0 >= parallel_threshold)
-#endif
-      for (index_t q = b0; q < b1; ++q) {
-        const auto a = static_cast<std::size_t>(corder_[static_cast<std::size_t>(q)]);
-        ContactSums sum;
-        contact_entry<Energy>(act_u_[a], act_v_[a], static_cast<Eigen::Index>(act_e_[a]), dt, pred,
-                              compress_only, sum);
-        el += sum.el, dv += sum.dv, df += sum.df, active += sum.active;
-      }
+      parallel_accumulate(
+          b1 - b0 >= parallel_threshold, b0, b1, tot,
+          [&](std::int64_t q, StageSums& acc) ICEDEM_LAMBDA_INLINE {
+            const auto a = static_cast<std::size_t>(corder_[static_cast<std::size_t>(q)]);
+            ContactSums sum;
+            contact_entry<Energy>(act_u_[a], act_v_[a], static_cast<Eigen::Index>(act_e_[a]), dt,
+                                  pred, compress_only, sum);
+            acc.el += sum.el, acc.dv += sum.dv, acc.df += sum.df, acc.count += sum.active;
+          });
     }
+    double el = tot.el, dv = tot.dv, df = tot.df;
+    auto active = static_cast<index_t>(tot.count);
     // pairs whose bond broke since the last rebuild, serially in break order (deterministic);
     // the next rebuild puts them into the coloured lists with their history
     ContactSums extra;
@@ -1518,46 +1516,46 @@ class Simulation {
     const bool pred = predict_velocity();
     for (auto& s : st_) {
       const auto nc = static_cast<index_t>(s.candidates.size());
-      index_t touching = 0;
+      StageSums sums;
       std::visit(
           [&](const auto& g) {
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) reduction(+ : el, dv, df, touching) if (nc >= parallel_threshold)
-#endif
-            for (index_t q = 0; q < nc; ++q) {
-              const index_t i = s.candidates[static_cast<std::size_t>(q)];
-              auto sp = g.closest(Vec3<S>(p_.x.col(i) - s.displacement));
-              const S delta = p_.radius[i] - sp.distance;
-              if (delta <= S(0)) {
-                if constexpr (Energy)
-                  df += static_cast<double>(s.law.separation_energy(s.history.col(q)));
-                s.history.col(q).setZero();
-                s.buf_force.col(q).setZero();
-                continue;
-              }
-              const Vec3<S> n = -sp.normal;  // from the sphere (i) to the body (j)
-              const Vec3<S> xc = p_.x.col(i) + (p_.radius[i] - S(0.5) * delta) * n;
-              const Vec3<S> vrel =
-                  s.velocity - (p_.v.col(i) + p_.omega.col(i).cross(Vec3<S>(xc - p_.x.col(i))));
-              const S vn = vrel.dot(n);
-              const Vec3<S> vt = vrel - vn * n;
-              const S vn_end = pred ? Vec3<S>(s.velocity - vpred_.col(i)).dot(n) : vn;
-              Vec3<S> h = s.history.col(q);
-              const ContactForce<S> cf =
-                  s.law(delta, -vn_end, n, vt, p_.mass[i], p_.radius[i], dt, h);
-              s.history.col(q) = h;
-              const Vec3<S> fbody = cf.fn * n + cf.ft;
-              p_.f.col(i) -= fbody;
-              p_.torque.col(i) += Vec3<S>(xc - p_.x.col(i)).cross(Vec3<S>(-fbody));
-              s.buf_force.col(q) = fbody;
-              s.buf_point.col(q) = xc;
-              ++touching;
-              if constexpr (Energy) {
-                el += static_cast<double>(cf.elastic);
-                dv += static_cast<double>(cf.dissipated_viscous);
-                df += static_cast<double>(cf.dissipated_friction);
-              }
-            }
+            parallel_accumulate(
+                nc >= parallel_threshold, 0, nc, sums,
+                [&](std::int64_t qq, StageSums& acc) ICEDEM_LAMBDA_INLINE {
+                  const auto q = static_cast<Eigen::Index>(qq);
+                  const index_t i = s.candidates[static_cast<std::size_t>(q)];
+                  auto sp = g.closest(Vec3<S>(p_.x.col(i) - s.displacement));
+                  const S delta = p_.radius[i] - sp.distance;
+                  if (delta <= S(0)) {
+                    if constexpr (Energy)
+                      acc.df += static_cast<double>(s.law.separation_energy(s.history.col(q)));
+                    s.history.col(q).setZero();
+                    s.buf_force.col(q).setZero();
+                    return;
+                  }
+                  const Vec3<S> n = -sp.normal;  // from the sphere (i) to the body (j)
+                  const Vec3<S> xc = p_.x.col(i) + (p_.radius[i] - S(0.5) * delta) * n;
+                  const Vec3<S> vrel =
+                      s.velocity - (p_.v.col(i) + p_.omega.col(i).cross(Vec3<S>(xc - p_.x.col(i))));
+                  const S vn = vrel.dot(n);
+                  const Vec3<S> vt = vrel - vn * n;
+                  const S vn_end = pred ? Vec3<S>(s.velocity - vpred_.col(i)).dot(n) : vn;
+                  Vec3<S> h = s.history.col(q);
+                  const ContactForce<S> cf =
+                      s.law(delta, -vn_end, n, vt, p_.mass[i], p_.radius[i], dt, h);
+                  s.history.col(q) = h;
+                  const Vec3<S> fbody = cf.fn * n + cf.ft;
+                  p_.f.col(i) -= fbody;
+                  p_.torque.col(i) += Vec3<S>(xc - p_.x.col(i)).cross(Vec3<S>(-fbody));
+                  s.buf_force.col(q) = fbody;
+                  s.buf_point.col(q) = xc;
+                  ++acc.count;
+                  if constexpr (Energy) {
+                    acc.el += static_cast<double>(cf.elastic);
+                    acc.dv += static_cast<double>(cf.dissipated_viscous);
+                    acc.df += static_cast<double>(cf.dissipated_friction);
+                  }
+                });
           },
           s.shape);
       // serial sum in candidate order: deterministic
@@ -1570,7 +1568,8 @@ class Simulation {
       }
       s.force = F;
       s.moment = M;
-      s.contacts = touching;
+      s.contacts = static_cast<index_t>(sums.count);
+      el += sums.el, dv += sums.dv, df += sums.df;
     }
     if constexpr (Energy) {
       struct_elastic_ = el;
@@ -1581,13 +1580,13 @@ class Simulation {
 
   void body_stage() {
     const index_t n = p_.size();
-    ICEDEM_OMP_FOR(n)
-    for (index_t i = 0; i < n; ++i) {
+    parallel_for(n >= parallel_threshold, 0, n, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+      const auto i = static_cast<index_t>(ii);
       Vec3<S> f = Vec3<S>::Zero(), t = Vec3<S>::Zero();
       body_.apply(body_state(i), f, t);
       p_.f.col(i) += f;
       p_.torque.col(i) += t;
-    }
+    });
   }
 
   void move_structures(S dt) {

@@ -12,6 +12,14 @@
 #else
 #define ICEDEM_INLINE inline
 #endif
+/// The same for the loop bodies handed to parallel_for and friends (core/parallel.hpp): a lambda
+/// called from the parallel and the serial branch is otherwise left out of line by GCC in the
+/// OpenMP-outlined loop (measured: +12 % on the integrator). Goes after the parameter list.
+#if defined(__GNUC__)
+#define ICEDEM_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define ICEDEM_LAMBDA_INLINE
+#endif
 
 namespace icedem {
 
