@@ -39,6 +39,19 @@ ICEDEM_INLINE double kick(ParticleStore<S>& p, index_t i, S h, const D& damping,
   p.omega.col(i) = w;
   return wd;
 }
+/// One particle's kick (free particles) and drift (free and driven), as velocity Verlet's first
+/// half and leapfrog's whole step do it; returns the damping work of the kick.
+template <class S, class D>
+ICEDEM_INLINE double kick_drift(ParticleStore<S>& p, index_t i, S h, KickPart part, S dt,
+                                bool orient, const D& damping) {
+  const Motion m = p.motion[static_cast<std::size_t>(i)];
+  if (m == Motion::fixed) return 0.0;
+  const double w = m == Motion::free ? kick(p, i, h, damping, part) : 0.0;
+  p.x.col(i) += p.v.col(i) * dt;
+  if (orient)
+    rotate_orientation(p.orientation[static_cast<std::size_t>(i)], Vec3<S>(p.omega.col(i)), dt);
+  return w;
+}
 }  // namespace detail
 
 /// Velocity Verlet (kick-drift-kick): second order, time-reversible without damping.
@@ -50,18 +63,9 @@ struct VelocityVerlet {
     const index_t n = p.size();
     const bool orient = p.has_orientation();
     const double w =
-        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
-          const auto i = static_cast<index_t>(ii);
-          const Motion m = p.motion[static_cast<std::size_t>(i)];
-          if (m == Motion::fixed) return 0.0;
-          double wi = 0;
-          if (m == Motion::free)
-            wi = detail::kick(p, i, S(0.5) * dt, damping, KickPart::first_half);
-          p.x.col(i) += p.v.col(i) * dt;
-          if (orient)
-            detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
-                                       Vec3<S>(p.omega.col(i)), dt);
-          return wi;
+        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
+          return detail::kick_drift(p, static_cast<index_t>(i), S(0.5) * dt, KickPart::first_half,
+                                    dt, orient, damping);
         });
     return {w};
   }
@@ -100,17 +104,9 @@ struct Leapfrog {
     const index_t n = p.size();
     const bool orient = p.has_orientation();
     const double w =
-        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
-          const auto i = static_cast<index_t>(ii);
-          const Motion m = p.motion[static_cast<std::size_t>(i)];
-          if (m == Motion::fixed) return 0.0;
-          double wi = 0;
-          if (m == Motion::free) wi = detail::kick(p, i, dt, damping, KickPart::full);
-          p.x.col(i) += p.v.col(i) * dt;
-          if (orient)
-            detail::rotate_orientation(p.orientation[static_cast<std::size_t>(i)],
-                                       Vec3<S>(p.omega.col(i)), dt);
-          return wi;
+        parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
+          return detail::kick_drift(p, static_cast<index_t>(i), dt, KickPart::full, dt, orient,
+                                    damping);
         });
     return {w};
   }

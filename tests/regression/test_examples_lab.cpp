@@ -149,6 +149,19 @@ TEST_CASE("lab examples refuse bad input with status 2 and one line", "[regressi
     CHECK(r.out.empty());
     CHECK(!fs::exists(out / "summary.json"));
   }
+  // benchmark_plate's --scalar (no --no-plot option there)
+  for (const char* bad : {"half", "Float", ""}) {
+    const fs::path out = work_dir() / ("bad_scalar_" + std::to_string(k));
+    const Result r =
+        run("benchmark_plate", {"--scalar", bad, "--steps", "1", "--out", out.string()},
+            "bad_" + std::to_string(k++));
+    INFO("benchmark_plate --scalar '" << bad << "': stderr '" << r.err << "'");
+    CHECK(r.rc == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find("--scalar") != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK(!fs::exists(out / "summary.json"));
+  }
   // --help is not an error
   const Result h = run("three_point_bending", {"--help"}, "help");
   CHECK(h.rc == 0);
