@@ -47,10 +47,18 @@ using cli::Json;
 using cli::Options;
 using cli::UsageError;
 
-using Bond = ParallelBond<double, MohrCoulomb<double>>;
-using Contact = LinearContact<double>;
-using Sim =
-    Simulation<double, Contact, Bond, CellList, NoBodyForce<double>, LocalDamping, VelocityVerlet>;
+/// The lab specimen's policies in scalar S (three_point_bending --scalar float measures what
+/// single precision costs; everything else runs in double).
+template <class S>
+using BondOf = ParallelBond<S, MohrCoulomb<S>>;
+template <class S>
+using ContactOf = LinearContact<S>;
+template <class S>
+using SimOf =
+    Simulation<S, ContactOf<S>, BondOf<S>, CellList, NoBodyForce<S>, LocalDamping, VelocityVerlet>;
+using Bond = BondOf<double>;
+using Contact = ContactOf<double>;
+using Sim = SimOf<double>;
 
 /// Declares the options the lab tests share beyond add_common().
 inline void add_lab_options(Options& o) {
@@ -144,23 +152,25 @@ inline double dimension(const Options& o, const std::string& name, double diamet
   return v;
 }
 
+/// Linear contact law in scalar S with the lab's stiffness and the given friction.
+template <class S>
+ContactOf<S> contact_of(const Settings& s, double friction) {
+  typename ContactOf<S>::params p;
+  p.kn = static_cast<S>(s.contact_kn());
+  p.ks = static_cast<S>(s.contact_ks());
+  p.friction = static_cast<S>(friction);
+  p.restitution = static_cast<S>(s.restitution);
+  return ContactOf<S>(p);
+}
 /// Sphere-sphere contact law (k_n = K_n of an intact bond; see the header comment).
-inline Contact particle_contact(const Settings& s) {
-  Contact::params p;
-  p.kn = s.contact_kn();
-  p.ks = s.contact_ks();
-  p.friction = s.friction;
-  p.restitution = s.restitution;
-  return Contact(p);
+template <class S = double>
+ContactOf<S> particle_contact(const Settings& s) {
+  return contact_of<S>(s, s.friction);
 }
 /// Sphere-platen / sphere-roller contact law (same stiffness, steel friction).
-inline Contact structure_contact(const Settings& s) {
-  Contact::params p;
-  p.kn = s.contact_kn();
-  p.ks = s.contact_ks();
-  p.friction = s.platen_friction;
-  p.restitution = s.restitution;
-  return Contact(p);
+template <class S = double>
+ContactOf<S> structure_contact(const Settings& s) {
+  return contact_of<S>(s, s.platen_friction);
 }
 
 /// Lattice box of spheres with the packing options (origin = lower corner of the box).
@@ -177,13 +187,24 @@ inline pack::Packing<double> packing(const Settings& s, const Vec3<double>& size
   return pack::box<double>(b);
 }
 
-/// The simulation over the given spheres, every lattice neighbour bonded.
-inline Sim make_simulation(const Settings& s, const pack::Packing<double>& pk) {
+/// The simulation over the given spheres, every lattice neighbour bonded (scalar S: the packing
+/// is generated in double and rounded once).
+template <class S = double>
+SimOf<S> make_simulation(const Settings& s, const pack::Packing<double>& pk) {
   if (pk.size() < 2)
     throw UsageError(
         "the specimen holds fewer than 2 particles: enlarge it or reduce --particle-diameter");
-  ParticleStore<double> ps;
-  ps.append(pk.positions, pk.radii, s.density);
+  ParticleStore<S> ps;
+  std::vector<Vec3<S>> pos;
+  std::vector<S> radii;
+  const auto n = pk.positions.size();
+  pos.reserve(n);
+  radii.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos.emplace_back(pk.positions[i].template cast<S>());
+    radii.push_back(static_cast<S>(pk.radii[i]));
+  }
+  ps.append(pos, radii, static_cast<S>(s.density));
   ParallelBondParams bp;
   bp.bond_modulus = s.bond_modulus;
   bp.stiffness_ratio = s.stiffness_ratio;
@@ -191,14 +212,14 @@ inline Sim make_simulation(const Settings& s, const pack::Packing<double>& pk) {
   bp.bond_gap_tolerance = s.bond_gap_tolerance();
   bp.keep_compression_contact = s.contact_beside_bond;
   if (s.strength_cov > 0) bp.scatter = {StrengthScatter::Kind::normal, s.strength_cov, s.seed};
-  MohrCoulomb<double>::params mc;
-  mc.tensile_strength = s.tensile_strength;
-  mc.shear_strength = s.shear_strength;
-  mc.friction = s.bond_friction;
+  typename MohrCoulomb<S>::params mc;
+  mc.tensile_strength = static_cast<S>(s.tensile_strength);
+  mc.shear_strength = static_cast<S>(s.shear_strength);
+  mc.friction = static_cast<S>(s.bond_friction);
   if (s.unbreakable)  // a finite stress never exceeds it: no bond breaks, nothing is clamped
-    mc.tensile_strength = mc.shear_strength = std::numeric_limits<double>::max();
-  Sim sim(std::move(ps), particle_contact(s), Bond(bp, MohrCoulomb<double>(mc)), CellList{},
-          NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{}, SimulationOptions{});
+    mc.tensile_strength = mc.shear_strength = std::numeric_limits<S>::max();
+  SimOf<S> sim(std::move(ps), particle_contact<S>(s), BondOf<S>(bp, MohrCoulomb<S>(mc)), CellList{},
+               NoBodyForce<S>{}, LocalDamping(s.damping), VelocityVerlet{}, SimulationOptions{});
   if (sim.bond_touching() == 0)
     throw UsageError("the packing has no touching pairs: no bonds (check --packing / --jitter)");
   return sim;
@@ -210,12 +231,15 @@ struct Extents {
   [[nodiscard]] Vec3<double> size() const { return hi - lo; }
   [[nodiscard]] Vec3<double> center() const { return 0.5 * (lo + hi); }
 };
-inline Extents extents(const ParticleStore<double>& p) {
+template <class S>
+Extents extents(const ParticleStore<S>& p) {
   Extents e{Vec3<double>::Constant(std::numeric_limits<double>::infinity()),
             Vec3<double>::Constant(-std::numeric_limits<double>::infinity())};
   for (index_t i = 0; i < p.size(); ++i) {
-    e.lo = e.lo.cwiseMin(Vec3<double>(p.x.col(i).array() - p.radius[i]));
-    e.hi = e.hi.cwiseMax(Vec3<double>(p.x.col(i).array() + p.radius[i]));
+    const Vec3<double> x = p.x.col(i).template cast<double>();
+    const auto r = static_cast<double>(p.radius[i]);
+    e.lo = e.lo.cwiseMin(Vec3<double>(x.array() - r));
+    e.hi = e.hi.cwiseMax(Vec3<double>(x.array() + r));
   }
   return e;
 }
@@ -225,7 +249,8 @@ struct StepChoice {
   double dt = 0;
   TimestepLimit limit;
 };
-inline StepChoice choose_timestep(Sim& sim, const Settings& s) {
+template <class SimT>
+StepChoice choose_timestep(SimT& sim, const Settings& s) {
   StepChoice c;
   c.limit = sim.timestep_limit();
   if (!std::isfinite(c.limit.dt_crit))
@@ -247,14 +272,15 @@ inline StepChoice choose_timestep(Sim& sim, const Settings& s) {
 
 /// Per-particle and per-bond VTK frames plus two ParaView collections (particles.pvd,
 /// bonds.pvd) in <out>; frames go to <out>/vtk/.
+template <class SimT = Sim>
 class VtkFrames {
  public:
-  VtkFrames(const fs::path& out, long long every, const Sim& sim)
+  VtkFrames(const fs::path& out, long long every, const SimT& sim)
       : out_(out), every_(every), pp_(out / "particles.pvd"), pb_(out / "bonds.pvd") {
     if (every_ > 0) initial_ = sim.intact_bond_counts();
   }
   /// Writes a frame when the step is a multiple of --vtk-every (or when forced).
-  void maybe(const Sim& sim, bool force = false) {
+  void maybe(const SimT& sim, bool force = false) {
     if (every_ <= 0) return;
     if (!force && sim.steps() % every_ != 0) return;
     if (sim.steps() == last_) return;

@@ -53,6 +53,9 @@ using lab::Json;
 using lab::Options;
 using lab::UsageError;
 
+template <class S>
+int run_as(Options& o);
+
 int run(int argc, char** argv) {
   Options o(
       "three_point_bending",
@@ -72,9 +75,19 @@ int run(int argc, char** argv) {
         "stop at this load-roller travel if the post-peak drop has not come [m]");
   o.add("poisson-ratio", "0.3",
         "nu for the Timoshenko shear correction, G = E / (2 (1 + nu)), in [0, 0.5)");
+  o.add("scalar", "double",
+        "floating-point type of the whole simulation: double or float (float: to measure what "
+        "single precision costs)");
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
+  const std::string scalar = o.str("scalar");
+  if (scalar == "float") return run_as<float>(o);
+  if (scalar != "double") throw UsageError("--scalar = " + scalar + ": must be double or float");
+  return run_as<double>(o);
+}
 
+template <class S>
+int run_as(Options& o) {
   const lab::Settings s = lab::read_settings(o);
   const double L = o.positive("span");
   const double B = lab::dimension(o, "width", s.diameter);
@@ -131,7 +144,7 @@ int run(int argc, char** argv) {
       }
     pk = std::move(kept);
   }
-  lab::Sim sim = lab::make_simulation(s, pk);
+  lab::SimOf<S> sim = lab::make_simulation<S>(s, pk);
   const lab::Extents ex = lab::extents(sim.particles());
   const double b = ex.size().y(), h = ex.size().z(), length = ex.size().x();
   if (!(ex.hi.x() >= 0.5 * L + 0.25 * s.diameter && -ex.lo.x() >= 0.5 * L + 0.25 * s.diameter))
@@ -141,42 +154,44 @@ int run(int argc, char** argv) {
                      Json::num(0.5 * s.diameter) + " m)");
 
   // rollers: a support touches the lowest sphere above it, the load roller the highest below it
+  // (positions read in double whatever S is: the geometry is set up once)
   const auto& p0 = sim.particles();
+  auto X = [&](int c, index_t i) { return static_cast<double>(p0.x(c, i)); };
   auto touch_z = [&](double xc, bool below) {
     double best = below ? 1e300 : -1e300;
     for (index_t i = 0; i < p0.size(); ++i) {
-      const double dx = p0.x(0, i) - xc, c = p0.radius[i] + rr;
+      const double dx = X(0, i) - xc, c = static_cast<double>(p0.radius[i]) + rr;
       if (std::abs(dx) >= c) continue;
       const double dz = std::sqrt(c * c - dx * dx);
-      best = below ? std::min(best, p0.x(2, i) - dz) : std::max(best, p0.x(2, i) + dz);
+      best = below ? std::min(best, X(2, i) - dz) : std::max(best, X(2, i) + dz);
     }
     return best;
   };
   const double half = 0.5 * b + s.diameter;
-  const auto law = lab::structure_contact(s);
-  const std::size_t il = sim.add_structure(
-      geom::Cylinder<double>{
-          {-0.5 * L, 0, touch_z(-0.5 * L, true)}, Vec3<double>::UnitY(), rr, half},
-      law, "left_support");
-  const std::size_t ir = sim.add_structure(
-      geom::Cylinder<double>{{0.5 * L, 0, touch_z(0.5 * L, true)}, Vec3<double>::UnitY(), rr, half},
-      law, "right_support");
-  const std::size_t ip = sim.add_structure(
-      geom::Cylinder<double>{{0, 0, touch_z(0, false)}, Vec3<double>::UnitY(), rr, half}, law,
-      "load_roller", Vec3<double>(0, 0, -v));
+  const auto law = lab::structure_contact<S>(s);
+  auto roller = [&](double xc, double zc) {
+    return geom::Cylinder<S>{Vec3<double>(xc, 0, zc).template cast<S>(), Vec3<S>::UnitY(),
+                             static_cast<S>(rr), static_cast<S>(half)};
+  };
+  const std::size_t il =
+      sim.add_structure(roller(-0.5 * L, touch_z(-0.5 * L, true)), law, "left_support");
+  const std::size_t ir =
+      sim.add_structure(roller(0.5 * L, touch_z(0.5 * L, true)), law, "right_support");
+  const std::size_t ip = sim.add_structure(roller(0, touch_z(0, false)), law, "load_roller",
+                                           Vec3<S>(0, 0, static_cast<S>(-v)));
   const lab::StepChoice dt = lab::choose_timestep(sim, s);
 
   // deflection gauges: the bottom-layer spheres nearest mid-span and nearest the supports (the
   // column right above a support, or the two columns beside it)
   std::vector<index_t> bottom_layer;
   for (index_t i = 0; i < p0.size(); ++i)
-    if (p0.x(2, i) <= ex.lo.z() + 0.75 * s.diameter) bottom_layer.push_back(i);
+    if (X(2, i) <= ex.lo.z() + 0.75 * s.diameter) bottom_layer.push_back(i);
   auto gauge = [&](auto&& dist) {
     double dmin = std::numeric_limits<double>::infinity();
-    for (index_t i : bottom_layer) dmin = std::min(dmin, dist(p0.x(0, i)));
+    for (index_t i : bottom_layer) dmin = std::min(dmin, dist(X(0, i)));
     std::vector<index_t> g;
     for (index_t i : bottom_layer)
-      if (dist(p0.x(0, i)) <= dmin + 0.25 * s.diameter) g.push_back(i);
+      if (dist(X(0, i)) <= dmin + 0.25 * s.diameter) g.push_back(i);
     return g;
   };
   const std::vector<index_t> gmid = gauge([](double x) { return std::abs(x); });
@@ -184,14 +199,14 @@ int run(int argc, char** argv) {
       gauge([&](double x) { return std::abs(std::abs(x) - 0.5 * L); });
   auto mean_z = [&](const std::vector<index_t>& g) {
     double z = 0;
-    for (index_t i : g) z += sim.particles().x(2, i);
+    for (index_t i : g) z += static_cast<double>(sim.particles().x(2, i));
     return z / static_cast<double>(g.size());
   };
   const double zmid0 = mean_z(gmid), zsup0 = mean_z(gsup);
   bool supports_under_spheres = true;
   for (const double xs : {-0.5 * L, 0.5 * L}) {
     double dmin = 1e300;
-    for (index_t i : bottom_layer) dmin = std::min(dmin, std::abs(p0.x(0, i) - xs));
+    for (index_t i : bottom_layer) dmin = std::min(dmin, std::abs(X(0, i) - xs));
     supports_under_spheres = supports_under_spheres && dmin <= 0.05 * s.diameter;
   }
   if (!supports_under_spheres)
@@ -234,11 +249,11 @@ int run(int argc, char** argv) {
       static_cast<std::int64_t>(std::ceil((max_defl / v + 0.5 * ramp) / dt.dt)) + 1;
   for (std::int64_t k = start; k < max_steps; ++k) {
     sim.structure(ip).velocity =
-        Vec3<double>(0, 0, -v * lab::ramp_factor(sim.time() + 0.5 * dt.dt, ramp));
-    sim.step(dt.dt);
-    const double u = -sim.structure(ip).displacement.z();
-    const double F = sim.structure(ip).force.z();
-    const double R = -(sim.structure(il).force.z() + sim.structure(ir).force.z());
+        Vec3<S>(0, 0, static_cast<S>(-v * lab::ramp_factor(sim.time() + 0.5 * dt.dt, ramp)));
+    sim.step(static_cast<S>(dt.dt));
+    const auto u = -static_cast<double>(sim.structure(ip).displacement.z());
+    const auto F = static_cast<double>(sim.structure(ip).force.z());
+    const auto R = -static_cast<double>(sim.structure(il).force.z() + sim.structure(ir).force.z());
     const double dlt = (mean_z(gsup) - zsup0) - (mean_z(gmid) - zmid0);
     travel.push_back(u);
     defl.push_back(dlt);
@@ -275,6 +290,7 @@ int run(int argc, char** argv) {
 
   Json j;
   j.set("program", "three_point_bending");
+  j.set("scalar", sizeof(S) == 4 ? "float" : "double");
   j.set("peak_force_n", peak);
   j.set("flexural_strength_pa", peak * stress_per_n);
   j.set("deflection_at_peak_m", defl.empty() ? 0.0 : defl[ipeak]);

@@ -149,6 +149,18 @@ TEST_CASE("lab examples refuse bad input with status 2 and one line", "[regressi
     CHECK(r.out.empty());
     CHECK(!fs::exists(out / "summary.json"));
   }
+  // three_point_bending's --scalar
+  for (const char* bad : {"half", "DOUBLE"}) {
+    const fs::path out = work_dir() / ("bad_tpb_scalar_" + std::to_string(k));
+    const Result r =
+        run("three_point_bending", {"--scalar", bad, "--no-plot", "--out", out.string()},
+            "bad_" + std::to_string(k++));
+    INFO("three_point_bending --scalar '" << bad << "': stderr '" << r.err << "'");
+    CHECK(r.rc == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find("--scalar") != std::string::npos);
+    CHECK(!fs::exists(out / "summary.json"));
+  }
   // benchmark_plate's --scalar (no --no-plot option there)
   for (const char* bad : {"half", "Float", ""}) {
     const fs::path out = work_dir() / ("bad_scalar_" + std::to_string(k));
@@ -166,6 +178,40 @@ TEST_CASE("lab examples refuse bad input with status 2 and one line", "[regressi
   const Result h = run("three_point_bending", {"--help"}, "help");
   CHECK(h.rc == 0);
   CHECK(h.out.find("--loading-speed") != std::string::npos);
+}
+
+TEST_CASE("three_point_bending --scalar float = double where a step moves well past an ulp",
+          "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  // The tiny beam (|x| <= 0.25 m: float ulp 1.5e-8 m) loaded at 0.05 m/s with dt ~2.7e-6 s: the
+  // roller moves 1.4e-7 m per step, ~9 ulp, so the increments x += v dt survive the rounding and
+  // float must reproduce double (measured: slope +0.8 %, peak +2.8 %). Bounds: the slope within
+  // 3 % (the elastic branch is smooth; 3 % is ~1/3 of an ulp per step of systematic rounding), the
+  // peak within 6 % (set by which of 4-8 bonds breaks first: one bond of the first crack row is
+  // ~6 % of the cross-section's tensile bonds). At the calibration speed (0.01 m/s, 27 nm per
+  // step, below half an ulp at the default beam's ends) float is wrong by tens of per cent:
+  // docs/performance.md.
+  std::map<std::string, std::map<std::string, std::string>> j;
+  for (const char* sc : {"double", "float"}) {
+    const fs::path out = work_dir() / (std::string("tpb_scalar_") + sc);
+    fs::remove_all(out);
+    const Result r =
+        run("three_point_bending",
+            {"--scalar",    sc,          "--span",     "0.4",  "--width",         "0.1",
+             "--depth",     "0.1",       "--overhang", "0.05", "--loading-speed", "0.05",
+             "--ramp-time", "0.002",     "--threads",  "1",    "--no-plot",       "--quiet",
+             "--out",       out.string()},
+            std::string("tpb_scalar_") + sc);
+    j[sc] = check_summary(r, out, {"scalar", "peak_force_n", "elastic_slope_n_m"});
+    CHECK(j[sc].at("scalar") == sc);
+  }
+  CHECK(number(j["float"], "elastic_slope_n_m") ==
+        Approx(number(j["double"], "elastic_slope_n_m")).epsilon(0.03));
+  CHECK(number(j["float"], "peak_force_n") ==
+        Approx(number(j["double"], "peak_force_n")).epsilon(0.06));
 }
 
 TEST_CASE("three_point_bending with unbreakable bonds: mid-span stiffness = beam theory",
