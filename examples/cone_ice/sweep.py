@@ -5,6 +5,9 @@
               0.4 D) and ice thickness (0.1, 0.2, 0.3 m, bond parameters calibrated for each
               thickness), each around the default scene; DEM loads beside ISO 19906 (Croasdale
               and Ralston) in sweep.csv and sweep.png.
+  angles      the cone-angle sweep with long records: 45-70 deg, 9 s of drift each (7.2 m of ice,
+              5-10 breaking events; the 3 s runs of `sweep` hold 1-4, too few for a trend),
+              in angles.csv and angles.png.
   resolution  the default scene at three particle sizes (0.1, 0.0667, 0.05 m: 2, 3, 4 spheres
               through the thickness, each with its own calibrated bond parameters) and two time
               steps (0.5 and 0.25 of the guard's critical step): mean peak load, wall time and the
@@ -66,6 +69,8 @@ class Runner:
         self.exe, self.work, self.threads = exe, work, threads
         os.makedirs(work, exist_ok=True)
         self.cache_path = os.path.join(work, "cache.jsonl")
+        import threading
+        self.lock = threading.Lock()
         self.cache = {}
         if os.path.exists(self.cache_path):
             for line in open(self.cache_path):
@@ -96,10 +101,20 @@ class Runner:
         print("    -> mean peak %.3g kN, max %.3g kN, %d events, %.0f s" % (
             s["mean_peak_force_x_n"] / 1e3, s["peak_force_x_n"] / 1e3, s["peak_events"],
             time.perf_counter() - t0), flush=True)
-        self.cache[key] = s
-        with open(self.cache_path, "a") as f:
-            f.write(json.dumps({"key": key, "summary": s}) + "\n")
+        with self.lock:
+            self.cache[key] = s
+            with open(self.cache_path, "a") as f:
+                f.write(json.dumps({"key": key, "summary": s}) + "\n")
         return s
+
+    def run_many(self, opts_list, jobs):
+        """Runs the option sets, `jobs` at a time (give each --threads 1 on a 2-core machine:
+        the results are the same for any thread count)."""
+        if jobs <= 1:
+            return [self.run(o) for o in opts_list]
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(max_workers=jobs) as ex:
+            return list(ex.map(self.run, opts_list))
 
 
 FIELDS = ["study", "parameter", "value", "cone_angle_deg", "waterline_diameter_m", "neck_diameter_m",
@@ -136,6 +151,19 @@ def cmd_sweep(a, runner):
         rows.append(row("sweep", "ice_thickness_m", h, runner.run(scene(h=h)), 0.5))
     write_csv(os.path.join(a.out, "sweep.csv"), FIELDS, rows)
     plot_sweep(a.out)
+
+
+ANGLE_DURATION = 9.0
+
+
+def cmd_angles(a, runner):
+    opts = [scene(**{"cone-angle": ang, "duration": ANGLE_DURATION}) for ang in (45, 50, 55, 60, 65, 70)]
+    sums = runner.run_many(opts, a.jobs)
+    rows = [row("angles", "cone_angle_deg", o["cone-angle"], s, 0.5) for o, s in zip(opts, sums)]
+    for r in rows:
+        r["mean_force_x_over_z"] = r["mean_force_x_n"] / r["mean_force_z_n"] if r["mean_force_z_n"] else 0
+    write_csv(os.path.join(a.out, "angles.csv"), FIELDS + ["mean_force_x_over_z"], rows)
+    plot_angles(a.out)
 
 
 def cmd_resolution(a, runner):
@@ -211,6 +239,35 @@ def plot_sweep(out):
     plt.close(fig)
 
 
+def plot_angles(out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rr = sorted(read_rows(os.path.join(out, "angles.csv")), key=lambda r: float(r["value"]))
+    x = [float(r["value"]) for r in rr]
+    g = lambda k: [float(r[k]) / 1e3 for r in rr]
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.4))
+    ax = axs[0]
+    ax.plot(x, g("mean_peak_force_x_n"), "o-", label="DEM mean peak $F_x$")
+    ax.plot(x, g("peak_force_x_n"), "^--", label="DEM max $F_x$")
+    ax.plot(x, g("iso_croasdale_n"), "s-", color="k", label="ISO 19906 Croasdale (3D)")
+    ax.plot(x, g("iso_ralston_n"), "d:", color="gray", label="ISO 19906 Ralston")
+    ax.set_ylabel("horizontal ice load [kN]")
+    ax.legend(fontsize=8)
+    ax = axs[1]
+    ax.plot(x, g("mean_force_x_n"), "o-", label="DEM mean $F_x$")
+    ax.plot(x, [abs(v) for v in g("mean_force_z_n")], "s--", label="DEM mean $|F_z|$")
+    ax.set_ylabel("mean ice load [kN]")
+    ax.legend(fontsize=8)
+    for ax in axs:
+        ax.set_xlabel(r"cone angle $\alpha$ [deg]")
+        ax.grid(alpha=0.3)
+    fig.suptitle("Cone angle, 9 s records (D = 1 m, h = 0.2 m, v = 0.8 m/s, d = 0.1 m)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "angles.png"), dpi=120)
+    plt.close(fig)
+
+
 def plot_resolution(out):
     import matplotlib
     matplotlib.use("Agg")
@@ -242,6 +299,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("sweep")
+    g = sub.add_parser("angles")
+    g.add_argument("--jobs", type=int, default=1, help="runs at a time (with --threads 1 on 2 cores: --jobs 2)")
     r = sub.add_parser("resolution")
     r.add_argument("--finest-half-step", action="store_true", help="also d = 0.05 m at 0.25 dt_crit (long)")
     sub.add_parser("jz20")
@@ -254,12 +313,15 @@ def main():
     runner = Runner(exe, a.work, a.threads)
     if a.cmd == "sweep":
         cmd_sweep(a, runner)
+    elif a.cmd == "angles":
+        cmd_angles(a, runner)
     elif a.cmd == "resolution":
         cmd_resolution(a, runner)
     elif a.cmd == "jz20":
         cmd_jz20(a, runner)
     else:
-        for f, fn in (("sweep.csv", plot_sweep), ("resolution.csv", plot_resolution)):
+        for f, fn in (("sweep.csv", plot_sweep), ("angles.csv", plot_angles),
+                      ("resolution.csv", plot_resolution)):
             if os.path.exists(os.path.join(a.out, f)):
                 fn(a.out)
     return 0
