@@ -131,7 +131,7 @@ int run(int argc, char** argv) {
   o.add("steps", "2000", "time steps of 1e-5 s (>= 1)");
   o.add("threads", "0", "OpenMP threads; 0: OpenMP's default");
   o.add("out", "out/benchmark_plate", "output directory (summary.json)");
-  o.add("scalar", "double", "floating-point type of the whole simulation: double or float");
+  icedem::cli::add_scalar_option(o);
   o.flag("quiet", "no progress on stderr");
   icedem::cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
@@ -148,11 +148,8 @@ int run(int argc, char** argv) {
   spec.validate();  // particle-count cap: InputError, exit status 2
   if (threads > 0) icedem::set_threads(threads);
 
-  const std::string scalar = o.str("scalar");
-  if (scalar == "float") return run_plate<float>(o, spec, steps, quiet, out);
-  if (scalar != "double")
-    throw icedem::cli::UsageError("--scalar = " + scalar + ": must be double or float");
-  return run_plate<double>(o, spec, steps, quiet, out);
+  return icedem::cli::with_scalar(
+      o, [&]<class S>() { return run_plate<S>(o, spec, steps, quiet, out); });
 }
 
 }  // namespace

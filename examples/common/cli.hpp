@@ -339,6 +339,22 @@ inline void add_common(Options& o, const std::string& out_default) {
   o.flag("quiet", "no progress on stderr");
 }
 
+/// Declares --scalar: the floating-point type of the whole simulation (double or float).
+inline void add_scalar_option(Options& o) {
+  o.add("scalar", "double",
+        "floating-point type of the whole simulation: double or float (float: to measure what "
+        "single precision costs)");
+}
+/// Calls run.template operator()<S>() with S = double or float as --scalar names it; any other
+/// value is a usage error (exit status 2).
+template <class F>
+int with_scalar(const Options& o, F&& run) {
+  const std::string s = o.str("scalar");
+  if (s == "float") return run.template operator()<float>();
+  if (s != "double") throw UsageError("--scalar = " + s + ": must be double or float");
+  return run.template operator()<double>();
+}
+
 /// Writes summary.json atomically and prints the same object as the last stdout line.
 inline void finish(const Json& j, const std::filesystem::path& out_dir) {
   io::write_atomic(out_dir / "summary.json", j.str() + "\n");

@@ -75,15 +75,10 @@ int run(int argc, char** argv) {
         "stop at this load-roller travel if the post-peak drop has not come [m]");
   o.add("poisson-ratio", "0.3",
         "nu for the Timoshenko shear correction, G = E / (2 (1 + nu)), in [0, 0.5)");
-  o.add("scalar", "double",
-        "floating-point type of the whole simulation: double or float (float: to measure what "
-        "single precision costs)");
+  cli::add_scalar_option(o);
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
-  const std::string scalar = o.str("scalar");
-  if (scalar == "float") return run_as<float>(o);
-  if (scalar != "double") throw UsageError("--scalar = " + scalar + ": must be double or float");
-  return run_as<double>(o);
+  return cli::with_scalar(o, [&]<class S>() { return run_as<S>(o); });
 }
 
 template <class S>
