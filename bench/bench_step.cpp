@@ -1,5 +1,5 @@
 // Whole-step benchmarks on the standard bonded plate (shared/reference/benchmark_plate.md,
-// built by examples/common/plate_scene.hpp, the same scene examples/benchmark_plate runs).
+// built by the library's scene/plate.hpp, the same scene examples/benchmark_plate runs).
 //
 // One benchmark iteration = one Simulation::step(1e-5 s). Set-up (lattice, bonding, time-step
 // guard, colouring, first broadphase and loads) is outside the clock. Iteration counts are
@@ -18,9 +18,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <icedem/scene/plate.hpp>
 #include <vector>
-
-#include "../examples/common/plate_scene.hpp"
 
 namespace {
 

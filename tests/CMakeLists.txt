@@ -66,8 +66,9 @@ endfunction()
 # ---------------------------------------------------------------------------
 # Test executables: one per category, built from a glob of its directory
 # ---------------------------------------------------------------------------
+# (unit tests mirror the library tree: tests/unit/<folder>/test_<header>.cpp)
 foreach(category IN ITEMS unit property regression)
-  file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${category}/*.cpp")
+  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${category}/*.cpp")
   if(NOT _sources)
     message(STATUS "icedem: no ${category} tests found, skipping icedem_${category}_tests")
     continue()
@@ -112,6 +113,22 @@ if(_icedem_headers)
                    --target icedem_header_compile --config $<CONFIG>)
   set_tests_properties(package.headers_compile PROPERTIES LABELS "unit" TIMEOUT 600)
 endif()
+
+# ---------------------------------------------------------------------------
+# Compile-fail tests: a wrong policy stops with the readable message of its slot's check (the
+# first line of each source says which).
+# ---------------------------------------------------------------------------
+file(GLOB _compile_fail CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp")
+get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(GET _eigen_inc 0 _eigen_inc)
+foreach(src IN LISTS _compile_fail)
+  get_filename_component(_name "${src}" NAME_WE)
+  add_test(NAME compile_fail.${_name}
+           COMMAND "${CMAKE_COMMAND}" -D "SOURCE=${src}" -D "CXX=${CMAKE_CXX_COMPILER}"
+                   -D "INCLUDE=${PROJECT_SOURCE_DIR}/include" -D "EIGEN=${_eigen_inc}"
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check_compile_fail.cmake")
+  set_tests_properties(compile_fail.${_name} PROPERTIES LABELS "unit" TIMEOUT 300)
+endforeach()
 
 # ---------------------------------------------------------------------------
 # Package test: install into a temporary prefix and build a find_package()

@@ -1,5 +1,5 @@
 // benchmark_plate: the standard bonded plate of shared/reference/benchmark_plate.md, the scene
-// peer DEM codes run too. Builds the plate (examples/common/plate_scene.hpp), takes --steps steps
+// peer DEM codes run too. Builds the plate (the library's scene/plate.hpp), takes --steps steps
 // of 1e-5 s with the indenter strip driven into the free edge, and reports the cost per
 // particle-step of the stepping loop alone.
 //
@@ -15,12 +15,12 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <icedem/scene/plate.hpp>
 #include <iostream>
 #include <string>
 
 #include "common/checkpointing.hpp"
 #include "common/cli.hpp"
-#include "common/plate_scene.hpp"
 
 namespace {
 
@@ -43,26 +43,6 @@ double peak_rss_mib() {
   rusage u{};
   if (getrusage(RUSAGE_SELF, &u) != 0) return -1;
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-/// What the plate did, for comparing scalars: the mean displacement of the particles from the
-/// lattice and the net x-force the bonds put on the driven strip at the end.
-template <class Sim>
-void add_state(Json& j, const Sim& sim, const icedem::plate::Spec& spec) {
-  const auto& p = sim.particles();
-  double disp = 0, strip = 0;
-  for (long iz = 0; iz < spec.nz; ++iz)
-    for (long iy = 0; iy < spec.ny; ++iy)
-      for (long ix = 0; ix < spec.nx; ++ix) {
-        const auto i = spec.index(ix, iy, iz);
-        const Eigen::Vector3d x0(static_cast<double>(ix) * spec.diameter,
-                                 static_cast<double>(iy) * spec.diameter,
-                                 static_cast<double>(iz) * spec.diameter);
-        disp += (p.x.col(i).template cast<double>() - x0).norm();
-        if (ix == spec.nx - 1 && spec.in_strip(iy)) strip += static_cast<double>(p.f(0, i));
-      }
-  j.set("mean_displacement_m", disp / static_cast<double>(p.size()));
-  j.set("strip_force_x_n", strip);
 }
 
 template <class S>
@@ -111,7 +91,9 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
   j.set("scalar", sizeof(S) == 4 ? "float" : "double");
   j.set("dt", spec.dt);
   j.set("setup_s", setup_s);
-  add_state(j, sim, spec);
+  const auto fig = icedem::plate::state_figures(sim, spec);
+  j.set("mean_displacement_m", fig.mean_displacement_m);
+  j.set("strip_force_x_n", fig.strip_force_x_n);
   j.set("state_hash", icedem::cli::hex64(sim.state_hash()));
   j.set("rss_after_setup_mib", rss_setup);
   j.set("rss_end_mib", current_rss_mib());

@@ -398,6 +398,42 @@ inline void plot(const std::filesystem::path& script, const std::vector<std::str
   if (rc != 0) std::cerr << "warning: plotting failed (" << cmd << ")\n";
 }
 
+/// The keys of a summary.json (its last line, a flat JSON object); `option` names the option
+/// that gave the path in error messages.
+inline std::map<std::string, std::string> read_summary(const std::string& path,
+                                                       const std::string& option) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(option + ": cannot open '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  const auto nl = text.rfind('\n');
+  if (nl != std::string::npos) text = text.substr(nl + 1);  // the last line
+  return Json::parse_flat(text, option + " " + path);
+}
+inline std::string summary_string(const std::map<std::string, std::string>& j,
+                                  const std::string& key, const std::string& path) {
+  const auto it = j.find(key);
+  if (it == j.end())
+    throw UsageError(path + ": no key '" + key + "' (not a summary of the program expected)");
+  return it->second;
+}
+inline double summary_number(const std::map<std::string, std::string>& j, const std::string& key,
+                             const std::string& path) {
+  const std::string v = summary_string(j, key, path);
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !std::isfinite(x))
+    throw UsageError(path + ": '" + key + "' is not a number");
+  return x;
+}
+
 /// state_hash as 16 hex digits (JSON numbers cannot hold 64 bits exactly).
 inline std::string hex64(std::uint64_t h) {
   static const char* digits = "0123456789abcdef";

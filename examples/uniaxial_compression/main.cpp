@@ -1,58 +1,33 @@
 // uniaxial_compression: the numerical uniaxial compression test of Di et al. 2017 (Ocean
-// Engineering), used with three_point_bending to calibrate the bond strengths.
+// Engineering), used with three_point_bending to calibrate the bond strengths. The test is the
+// library's (scene/uniaxial_compression.hpp: the prism between two platens, the gauge layers,
+// sigma_c and the modulus); this program reads the options, runs it and reports.
 //
-// A bonded prism --width (x) by --depth (y) by --height (z) stands between two rigid platens
-// (geom::Box); the bottom one is fixed, the top one moves down at --loading-speed (strain
-// controlled, reached after a linear ramp over --ramp-time). Stress = top-platen force /
-// cross-section, strain = platen displacement / height (both from the specimen's actual extents,
-// which the lattice makes slightly different from the nominal box). The run stops once the
-// stress has fallen below --stop-fraction of the peak after the peak, or at --max-strain.
+// Default specimen: 0.3 x 0.3 x 0.6 m of d = 0.05 m spheres in hcp packing (sc carries no shear
+// along its axis and never fails), loaded at 0.05 m/s (strain rate 0.083 1/s).
 //
-// Reported: compressive_strength_pa (peak stress), peak_strain, youngs_modulus_pa (linear fit of
-// stress against platen strain over 20-50 % of the peak on the rising branch), and
-// youngs_modulus_specimen_pa (the same fit against the specimen's own strain, from the mean
-// height of its top and bottom particle layers: it leaves out the compliance of the two platen
-// contacts, as a strain gauge on the specimen would).
-//
-// Default specimen: 0.3 x 0.3 x 0.6 m (aspect 2, the usual for ice) of d = 0.05 m spheres, the
-// particle size the cone simulations use, since the calibrated strengths hold for the particle
-// size they were calibrated at. A simple cubic lattice compressed along its axis carries no
-// shear and no lateral tension, so it never fails; this test therefore defaults to an hcp
-// packing (close-packed layers stacked along the load, 12 bonds per inner sphere) without
-// jitter. (pack::box's jitter lets neighbours overlap by up to ~4 jitter d; a bond between
-// overlapping spheres that breaks in compression hands over to a contact force k_n (r_a + r_b
-// - L) far above the bond's, an explosive release: keep --jitter 0 here, or use
-// --radius-scatter, which only opens gaps.) Model choices common to both tests:
-// examples/common/specimen.hpp.
-//
-// Output in --out: stress_strain.csv, stress_strain.png (plot.py), VTK frames when --vtk-every
-// > 0 (particles.pvd, bonds.pvd, vtk/), summary.json; the summary is also the last stdout line.
-#include <cmath>
+// Output in --out: stress_strain.csv, stress_strain.png (plot.py), VTK frames when
+// --vtk-every > 0, summary.json (also the last stdout line).
+#include <icedem/scene/uniaxial_compression.hpp>
 #include <string>
-#include <vector>
 
 #include "common/checkpointing.hpp"
-#include "common/cli.hpp"
-#include "common/specimen.hpp"
+#include "common/lab_options.hpp"
 
 namespace {
 
 using namespace icedem;
-namespace fs = std::filesystem;
-using lab::Json;
-using lab::Options;
-using lab::UsageError;
+using cli::Json;
 
 int run(int argc, char** argv) {
-  Options o("uniaxial_compression",
-            "numerical uniaxial compression test of a bonded ice prism between two platens (Di et "
-            "al. 2017)");
+  cli::Options o("uniaxial_compression",
+                 "numerical uniaxial compression test of a bonded ice prism between two platens "
+                 "(Di et al. 2017)");
   cli::add_common(o, "out/uniaxial_compression");
-  // re-defaulted common option (add() again replaces the default)
   o.add("packing", "hcp",
         "lattice: sc, fcc or hcp (this test: hcp; sc carries no shear along its axis and never "
         "fails)");
-  lab::add_lab_options(o);
+  cli::add_lab_options(o);
   o.add("width", "0.3", "specimen width along x [m]");
   o.add("depth", "0.3", "specimen depth along y [m]");
   o.add("height", "0.6", "specimen height along z, the loading axis [m]");
@@ -63,57 +38,31 @@ int run(int argc, char** argv) {
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
 
-  const lab::Settings s = lab::read_settings(o);
-  const double W = lab::dimension(o, "width", s.diameter);
-  const double D = lab::dimension(o, "depth", s.diameter);
-  const double H = lab::dimension(o, "height", s.diameter);
-  const double v = o.positive("loading-speed");
-  const double ramp = o.non_negative("ramp-time");
-  const double max_strain = o.in_range("max-strain", 0, 0.5, true, false);
+  const cli::LabRun s = cli::read_lab(o);
+  scene::CompressionSpec cs;
+  cs.width = cli::dimension(o, "width", s.m.diameter);
+  cs.depth = cli::dimension(o, "depth", s.m.diameter);
+  cs.height = cli::dimension(o, "height", s.m.diameter);
+  cs.speed = o.positive("loading-speed");
+  cs.ramp_time = o.non_negative("ramp-time");
+  cs.max_strain = o.in_range("max-strain", 0, 0.5, true, false);
+  cs.stop_fraction = s.stop_fraction;
   set_threads(s.threads);
-  lab::Progress progress("uniaxial_compression", s.quiet);
+  cli::Progress progress("uniaxial_compression", s.quiet);
   cli::Stopwatch wall;
-
-  // specimen and platens
-  lab::Sim sim = lab::make_simulation(s, lab::packing(s, {W, D, H}));
-  const lab::Extents ex = lab::extents(sim.particles());
-  const double w = ex.size().x(), dp = ex.size().y(), h = ex.size().z();
-  const double area = w * dp;
-  const double margin = 0.5 * std::max(w, dp), t = std::max(s.diameter, 0.1 * h);
-  const Vec3<double> lo = ex.lo, hi = ex.hi;
-  geom::Box<double> bottom{{lo.x() - margin, lo.y() - margin, lo.z() - t},
-                           {hi.x() + margin, hi.y() + margin, lo.z()}};
-  geom::Box<double> top{{lo.x() - margin, lo.y() - margin, hi.z()},
-                        {hi.x() + margin, hi.y() + margin, hi.z() + t}};
-  const auto law = lab::structure_contact(s);
-  const std::size_t ib = sim.add_structure(bottom, law, "bottom_platen");
-  const std::size_t it = sim.add_structure(top, law, "top_platen", Vec3<double>(0, 0, -v));
-  const lab::StepChoice dt = lab::choose_timestep(sim, s);
-
-  // gauge layers: particles whose centre lies within 0.75 d of the top / bottom surface
-  std::vector<index_t> gtop, gbot;
-  const auto& p0 = sim.particles();
-  for (index_t i = 0; i < p0.size(); ++i) {
-    if (p0.x(2, i) >= hi.z() - 0.75 * s.diameter) gtop.push_back(i);
-    if (p0.x(2, i) <= lo.z() + 0.75 * s.diameter) gbot.push_back(i);
-  }
-  auto mean_z = [&](const std::vector<index_t>& g) {
-    double z = 0;
-    for (index_t i : g) z += sim.particles().x(2, i);
-    return z / static_cast<double>(g.size());
-  };
-  const double gauge0 = mean_z(gtop) - mean_z(gbot);
-
-  // --restart: the state of a checkpoint written by the same options (after the gauges, which
-  // refer to the initial positions); the loop goes on from its step
+  scene::UniaxialCompression test(s.m, cs);
+  auto& sim = test.sim();
+  const TimestepChoice dt = cli::lab_timestep(sim, s);
+  const auto& ex = test.extents_m();
+  // --restart: the state of a checkpoint written by the same options; the loop goes on from it
   const std::int64_t start = cli::apply_checkpointing(o, sim, s.out);
-  const index_t nparticles = sim.particles().size(), nbonds = sim.bonds().size();
-  progress.say(std::to_string(nparticles) + " particles, " + std::to_string(nbonds) +
-               " bonds, specimen " + Json::num(w) + " x " + Json::num(dp) + " x " + Json::num(h) +
+  progress.say(std::to_string(sim.particles().size()) + " particles, " +
+               std::to_string(sim.bonds().size()) + " bonds, specimen " + Json::num(ex.size().x()) +
+               " x " + Json::num(ex.size().y()) + " x " + Json::num(ex.size().z()) +
                " m, dt = " + Json::num(dt.dt) + " s (" + dt.limit.mode + " limits at " +
-               Json::num(dt.limit.dt_crit) + " s), strain rate " + Json::num(v / h) + " 1/s");
-
-  const fs::path csv_path = s.out / "stress_strain.csv";
+               Json::num(dt.limit.dt_crit) + " s), strain rate " +
+               Json::num(cs.speed / test.height()) + " 1/s");
+  const auto csv_path = s.out / "stress_strain.csv";
   io::CsvWriter csv(csv_path, {{"time", "s"},
                                {"platen_displacement", "m"},
                                {"strain", "-"},
@@ -124,43 +73,26 @@ int run(int argc, char** argv) {
                                {"bonds_broken", "-"},
                                {"bonds_broken_tensile", "-"},
                                {"bonds_broken_shear", "-"}});
-  lab::VtkFrames vtk(s.out, s.vtk_every, sim);
+  io::FrameSeries<scene::LabSim<double>> vtk(s.out, s.vtk_every, sim, start > 0);
   vtk.maybe(sim, true);
-
-  std::vector<double> strain, gstrain, stress;
-  std::vector<std::size_t> broken;
-  double peak = 0;
-  std::size_t ipeak = 0;
   std::string stop_reason = "max_strain";
-  const auto max_steps =
-      static_cast<std::int64_t>(std::ceil((max_strain * h / v + 0.5 * ramp) / dt.dt)) + 1;
+  const auto max_steps = test.max_steps(dt.dt);
+  const auto& c = sim.cracks();
   for (std::int64_t k = start; k < max_steps; ++k) {
-    sim.structure(it).velocity =
-        Vec3<double>(0, 0, -v * lab::ramp_factor(sim.time() + 0.5 * dt.dt, ramp));
-    sim.step(dt.dt);
-    const auto& top_s = sim.structure(it);
-    const double u = -top_s.displacement.z();
-    const double e = u / h;
-    const double sig = top_s.force.z() / area;
-    const double ge = 1.0 - (mean_z(gtop) - mean_z(gbot)) / gauge0;
-    strain.push_back(e);
-    gstrain.push_back(ge);
-    stress.push_back(sig);
-    broken.push_back(sim.cracks().size());
-    if (sig > peak) peak = sig, ipeak = stress.size() - 1;
-    const bool dropped =
-        peak > 0 && sim.cracks().size() > 0 && e > strain[ipeak] && sig < s.stop_fraction * peak;
-    const bool last = dropped || k + 1 == max_steps;
-    if (sim.steps() % s.csv_every == 0 || last)
-      csv.row({sim.time(), u, e, ge, sig, top_s.force.z(), -sim.structure(ib).force.z(),
-               static_cast<double>(sim.cracks().size()),
-               static_cast<double>(sim.cracks().tensile()),
-               static_cast<double>(sim.cracks().shear())});
+    const bool dropped = test.step(dt.dt);
+    if (sim.steps() % s.csv_every == 0 || dropped || k + 1 == max_steps) {
+      const auto& top = sim.structure(test.top_platen());
+      csv.row({sim.time(), -top.displacement.z(), test.strain.back(), test.specimen_strain.back(),
+               test.stress.back(), top.force.z(), -sim.structure(test.bottom_platen()).force.z(),
+               static_cast<double>(c.size()), static_cast<double>(c.tensile()),
+               static_cast<double>(c.shear())});
+    }
     vtk.maybe(sim);
     progress.tick([&] {
       return "step " + std::to_string(sim.steps()) + "  t " + Json::num(sim.time()) +
-             " s  strain " + Json::num(e) + "  stress " + Json::num(sig / 1e6) + " MPa  peak " +
-             Json::num(peak / 1e6) + " MPa  broken " + std::to_string(sim.cracks().size());
+             " s  strain " + Json::num(test.strain.back()) + "  stress " +
+             Json::num(test.stress.back() / 1e6) + " MPa  peak " + Json::num(test.peak / 1e6) +
+             " MPa  broken " + std::to_string(c.size());
     });
     if (dropped) {
       stop_reason = "post_peak_drop";
@@ -170,59 +102,58 @@ int run(int argc, char** argv) {
   vtk.maybe(sim, true);
   csv.close();
 
-  const lab::LineFit fit = lab::rising_fit(strain, stress, ipeak);
-  const lab::LineFit gfit = lab::rising_fit(gstrain, stress, ipeak);
-  const double wall_s = wall.seconds();
-
+  const auto fit = test.modulus(), gfit = test.specimen_modulus();
+  const double peak = test.peak, wall_s = wall.seconds();
+  const std::size_t ip = test.ipeak;
+  const auto nbonds = sim.bonds().size();
+  const double e_peak = test.strain.empty() ? 0.0 : test.strain[ip];
   Json j;
   j.set("program", "uniaxial_compression");
   j.set("compressive_strength_pa", peak);
-  j.set("peak_strain", strain.empty() ? 0.0 : strain[ipeak]);
-  j.set("peak_force_n", peak * area);
+  j.set("peak_strain", e_peak);
+  j.set("peak_force_n", peak * test.area());
   j.set("youngs_modulus_pa", fit.slope);
   j.set("youngs_modulus_fit_r2", fit.r2);
   j.set("youngs_modulus_specimen_pa", gfit.slope);
   j.set("modulus_fit_window", "20-50 % of the peak stress, rising branch");
-  j.set("bonds_broken", sim.cracks().size());
-  j.set("bonds_broken_tensile", sim.cracks().tensile());
-  j.set("bonds_broken_shear", sim.cracks().shear());
-  j.set("bonds_broken_at_peak", broken.empty() ? std::size_t{0} : broken[ipeak]);
+  j.set("bonds_broken", c.size());
+  j.set("bonds_broken_tensile", c.tensile());
+  j.set("bonds_broken_shear", c.shear());
+  j.set("bonds_broken_at_peak", test.broken.empty() ? std::size_t{0} : test.broken[ip]);
   j.set("bonds_broken_fraction",
-        nbonds > 0 ? static_cast<double>(sim.cracks().size()) / static_cast<double>(nbonds) : 0.0);
+        nbonds > 0 ? static_cast<double>(c.size()) / static_cast<double>(nbonds) : 0.0);
   j.set("stop_reason", stop_reason);
-  j.set("final_strain", strain.empty() ? 0.0 : strain.back());
-  j.set("particles", static_cast<long long>(nparticles));
+  j.set("final_strain", test.strain.empty() ? 0.0 : test.strain.back());
+  j.set("particles", static_cast<long long>(sim.particles().size()));
   j.set("bonds", static_cast<long long>(nbonds));
   j.set("steps", static_cast<long long>(sim.steps()));
   j.set("wall_s", wall_s);
-  j.set("width_m", w);
-  j.set("depth_m", dp);
-  j.set("height_m", h);
-  j.set("nominal_width_m", W);
-  j.set("nominal_depth_m", D);
-  j.set("nominal_height_m", H);
-  j.set("cross_section_m2", area);
-  j.set("loading_speed_m_s", v);
-  j.set("strain_rate_1_s", v / h);
-  j.set("ramp_time_s", ramp);
-  j.set("max_strain", max_strain);
+  j.set("width_m", ex.size().x());
+  j.set("depth_m", ex.size().y());
+  j.set("height_m", ex.size().z());
+  j.set("nominal_width_m", cs.width);
+  j.set("nominal_depth_m", cs.depth);
+  j.set("nominal_height_m", cs.height);
+  j.set("cross_section_m2", test.area());
+  j.set("loading_speed_m_s", cs.speed);
+  j.set("strain_rate_1_s", cs.speed / test.height());
+  j.set("ramp_time_s", cs.ramp_time);
+  j.set("max_strain", cs.max_strain);
   j.set("stop_fraction", s.stop_fraction);
-  lab::put_settings(j, s, dt);
+  cli::put_lab_settings(j, s, dt);
   j.set("csv", csv_path.string());
   j.set("vtk_frames", vtk.frames());
-  lab::plot_into(
-      j, s, ICEDEM_EXAMPLE_DIR, "stress_strain.png",
-      {csv_path.string(), Json::num(peak), Json::num(strain.empty() ? 0.0 : strain[ipeak]),
-       Json::num(fit.slope), Json::num(fit.intercept), Json::num(gfit.slope)});
+  cli::plot_into(j, s, ICEDEM_EXAMPLE_DIR, "stress_strain.png",
+                 {csv_path.string(), Json::num(peak), Json::num(e_peak), Json::num(fit.slope),
+                  Json::num(fit.intercept), Json::num(gfit.slope)});
   progress.say("compressive strength " + Json::num(peak / 1e6) + " MPa at strain " +
-               Json::num(strain.empty() ? 0.0 : strain[ipeak]) +
-               ", E = " + Json::num(fit.slope / 1e9) +
+               Json::num(e_peak) + ", E = " + Json::num(fit.slope / 1e9) +
                " GPa (specimen strain: " + Json::num(gfit.slope / 1e9) + " GPa), " +
-               std::to_string(sim.cracks().size()) + " bonds broken, " + Json::num(wall_s) + " s");
+               std::to_string(c.size()) + " bonds broken, " + Json::num(wall_s) + " s");
   if (stop_reason != "post_peak_drop")
     progress.say(
-        "note: no post-peak drop before --max-strain: the peak is the largest load reached, not a "
-        "failure");
+        "note: no post-peak drop before --max-strain: the peak is the largest load "
+        "reached, not a failure");
   cli::finish(j, s.out);
   return 0;
 }

@@ -31,7 +31,8 @@ Result oscillate(double dt, double restitution) {
   Simulation<double, LinearContact<double>, NoBonds, NoBroadphase, G, NoDamping, Integrator> sim(
       ps, LinearContact<double>(cp), {}, {}, G(Gravity<double>{}), {}, Integrator{});
   sim.add_structure(geom::Plane<double>{}, LinearContact<double>(cp));
-  const double w = std::sqrt(k / m), zeta = sim.structure(0).law.zeta,
+  const double w = std::sqrt(k / m),
+               zeta = sim.structure(0).template law<LinearContact<double>>().zeta,
                wd = w * std::sqrt(1 - zeta * zeta);
   // 4.25 periods: the end falls near a zero crossing, where the position error is first order in
   // the phase error (at an extremum it would be second order and fake a fourth-order scheme)

@@ -229,10 +229,14 @@ TEST_CASE("checkpoint: bad files give a FormatError that says what is wrong",
   CHECK_THAT(load_error(other, "ICEDEMCX" + good.substr(8)), Contains("not an icedem checkpoint"));
   {
     std::string v = good;
-    v[8] = 2;  // format version 2; fix the header checksum so the version itself is read
+    // the next format version; fix the header checksum so the version itself is read
+    const auto next = io::ckpt::format_version + 1;
+    v[8] = static_cast<char>(next);
     const std::uint64_t s = io::ckpt::fnv1a(v.data(), 24);
     std::memcpy(v.data() + 24, &s, 8);
-    CHECK_THAT(load_error(other, v), Contains("format version: expected 1, found 2"));
+    CHECK_THAT(load_error(other, v),
+               Contains("format version: expected " + std::to_string(next - 1) + ", found " +
+                        std::to_string(next)));
   }
   {
     std::string v = good;

@@ -57,4 +57,10 @@ template <class A, class B>
 template <class S>
 concept Scalar = std::is_same_v<S, float> || std::is_same_v<S, double>;
 
+/// Stiffnesses of one link between two bodies (N/m for forces, N m/rad for moments): axial,
+/// shear, twist and bending. A bond model reports them per bond; the time-step guard reads them.
+struct LinkStiffness {
+  double kn = 0, ks = 0, kt = 0, kb = 0;
+};
+
 }  // namespace icedem

@@ -1,7 +1,11 @@
 #pragma once
 // VTK XML PolyData (.vtp) frames and a ParaView .pvd time collection, written atomically.
 // Particles are points with vertex cells; bonds are line cells between particle points.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -124,10 +128,53 @@ VtkPolyData bond_frame(const Store& p, const std::vector<index_t>& a, const std:
   return d;
 }
 
+/// The surface of an axisymmetric profile body as a line mesh (meridians and parallels, nseg
+/// around), its axis at (cx, cy): ParaView can show a cone beside the ice.
+template <class Profile>
+VtkPolyData profile_surface(const Profile& prof, double cx, double cy, int nseg = 48) {
+  VtkPolyData d;
+  for (const auto& q : prof.points)
+    for (int k = 0; k < nseg; ++k) {
+      const double r = static_cast<double>(q.x()), z = static_cast<double>(q.y());
+      const double a = 2 * pi * k / nseg;
+      d.points.insert(d.points.end(), {cx + r * std::cos(a), cy + r * std::sin(a), z});
+    }
+  const auto nr = static_cast<std::int64_t>(prof.points.size());
+  for (std::int64_t i = 0; i < nr; ++i)
+    for (std::int64_t k = 0; k < nseg; ++k) {
+      const std::int64_t p = i * nseg + k;
+      d.lines.push_back(p);
+      d.lines.push_back(i * nseg + (k + 1) % nseg);  // parallel
+      if (i + 1 < nr) {
+        d.lines.push_back(p);
+        d.lines.push_back(p + nseg);  // meridian
+      }
+    }
+  return d;
+}
+
 /// ParaView collection of frames (time, file), rewritten atomically after every add.
 class PvdCollection {
  public:
   explicit PvdCollection(std::filesystem::path path) : path_(std::move(path)) {}
+  /// The collection at path as a restarted run continues it: the entries an earlier run wrote
+  /// up to time t_max are kept (later ones belong to the part of the run being redone).
+  static PvdCollection resume(std::filesystem::path path, double t_max) {
+    PvdCollection c(std::move(path));
+    std::ifstream in(c.path_);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto t = line.find("timestep=\""), f = line.find("file=\""), p = line.find("part=\"");
+      if (t == std::string::npos || f == std::string::npos) continue;
+      char* end = nullptr;
+      const double time = std::strtod(line.c_str() + t + 10, &end);
+      const auto fe = line.find('"', f + 6);
+      if (fe == std::string::npos || !(time <= t_max)) continue;
+      const int part = p == std::string::npos ? 0 : std::atoi(line.c_str() + p + 6);
+      c.entries_.push_back({time, line.substr(f + 6, fe - f - 6), part});
+    }
+    return c;
+  }
   void add(double time, const std::string& file, int part = 0) {
     entries_.push_back({time, file, part});
     write();

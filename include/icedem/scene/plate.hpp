@@ -1,6 +1,6 @@
 #pragma once
-// The standard bonded benchmark plate (shared/reference/benchmark_plate.md), built once for the
-// example program examples/benchmark_plate and the micro-benchmark bench/bench_step.
+// The standard bonded benchmark plate (shared/reference/benchmark_plate.md): the scene peer DEM
+// codes run too, built here for the example program benchmark_plate and the micro-benchmarks.
 //
 // Simple cubic lattice, d = 0.1 m, R = 0.05 m, rho = 920 kg/m^3, NX x NY x NZ spheres along
 // x, y, z, the first centre at the origin. Every touching pair is bonded (parallel bond,
@@ -10,12 +10,17 @@
 // NY/2 - 5 <= iy <= NY/2 + 4, all z) moves at (-1, 0, 0) m/s. dt = 1e-5 s.
 #include <algorithm>
 #include <cstdint>
-#include <icedem/simulation.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-namespace icedem::plate {
+#include "../bond/parallel_bond.hpp"
+#include "../broadphase/cell_list.hpp"
+#include "../contact/linear.hpp"
+#include "../forces/damping.hpp"
+#include "../sim/simulation.hpp"
+
+namespace icedem::scene::plate {
 
 /// The plate's parameters; the defaults are the standard scene (small plate).
 struct Spec {
@@ -134,4 +139,30 @@ inline PlateSimulation<LocalDamping> make(const Spec& s, SimulationOptions opt =
   return make_standard<double>(s, opt);
 }
 
-}  // namespace icedem::plate
+/// What the plate did, for comparing runs and scalars: the mean displacement of the particles
+/// from their lattice sites and the net x-force on the driven strip.
+struct StateFigures {
+  double mean_displacement_m = 0, strip_force_x_n = 0;
+};
+template <class Sim>
+StateFigures state_figures(const Sim& sim, const Spec& spec) {
+  const auto& p = sim.particles();
+  double disp = 0, strip = 0;
+  for (long iz = 0; iz < spec.nz; ++iz)
+    for (long iy = 0; iy < spec.ny; ++iy)
+      for (long ix = 0; ix < spec.nx; ++ix) {
+        const auto i = spec.index(ix, iy, iz);
+        const Eigen::Vector3d x0(static_cast<double>(ix) * spec.diameter,
+                                 static_cast<double>(iy) * spec.diameter,
+                                 static_cast<double>(iz) * spec.diameter);
+        disp += (p.x.col(i).template cast<double>() - x0).norm();
+        if (ix == spec.nx - 1 && spec.in_strip(iy)) strip += static_cast<double>(p.f(0, i));
+      }
+  return {disp / static_cast<double>(p.size()), strip};
+}
+
+}  // namespace icedem::scene::plate
+
+namespace icedem {
+namespace plate = scene::plate;  ///< (the name the first version used)
+}  // namespace icedem

@@ -1,0 +1,243 @@
+#pragma once
+// The command line of the level-ice programs (cone_ice, multi_leg): add_ice_options declares
+// the options with cone_ice's defaults, read_ice_scene reads and checks them into an IceScene,
+// the library's scene::LevelIce plus what only a program has (output, cadence, run length).
+// Bad values throw cli::UsageError: exit status 2, one line naming the option.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <icedem/scene/level_ice.hpp>
+#include <sstream>
+#include <string>
+
+#include "common/cli.hpp"
+
+namespace icedem::cli {
+
+/// Declares the options of the cone_ice scene with cone_ice's defaults (a program may
+/// re-declare any of them afterwards: Options::add replaces the default and help).
+inline void add_ice_options(Options& o, const std::string& out_default) {
+  add_common(o, out_default);
+  o.add("cone-angle", "60", "cone angle from the horizontal [deg], in (0, 90)");
+  o.add("waterline-diameter", "1.0", "cone diameter at the waterline D [m]");
+  o.add("neck-diameter", "0.4", "cone top (neck) diameter D_T [m], < D");
+  o.add("cone-depth", "0.5", "extent of the cone below the waterline [m]");
+  o.add("leg-height", "1.5", "height of the vertical leg above the neck [m]");
+  o.add("ice-thickness", "0.2", "level ice thickness h [m]");
+  o.add("ice-speed", "0.8", "drift speed v [m/s], > 0");
+  o.add("duration", "3", "simulated time [s]");
+  o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D");
+  o.add("sheet-width", "0", "sheet width across the drift [m]; 0: 2.5 D");
+  o.add("gap", "0.1", "initial gap between the sheet edge and the cone at the waterline [m]");
+  o.add("structure-friction", "0.15", "ice-structure friction mu [-]");
+  o.add("water-density", "1025", "sea water density [kg/m^3]");
+  o.add("drag-coefficient", "0.8", "water drag coefficient C_d [-]");
+  o.add("damping", "0", "Cundall local damping alpha (0: none; water drag damps the sheet)");
+  o.add("flexural-strength", "0",
+        "ice flexural strength for ISO 19906 [Pa]; 0: from --params or 0.6e6");
+  o.add("ice-modulus", "0", "ice modulus E for ISO 19906 [Pa]; 0: the lattice modulus pi/4 E_b");
+  o.add("sample-every", "0", "record the load every N steps; 0: every 1 ms");
+  o.add("timestep-fraction", "0.5",
+        "time step as a fraction of the guard's critical step (with --timestep 0)");
+  o.flag("no-plot", "skip the PNG plot");
+  o.add("particle-diameter", "0.1",
+        "particle diameter d [m] (h / d spheres through the thickness)");
+}
+
+/// The library's level-ice scene plus what the programs add.
+struct IceScene : scene::LevelIce {
+  scene::ConeGeometry cone;
+  double duration = 3, sheet_length = 0, sheet_width = 0;  ///< as given (0: the default)
+  double gap = 0.1;
+  double sigma_f = 0.6e6, E_ice = 0;  ///< ISO 19906 inputs
+  double timestep = 0, timestep_fraction = 0.5;
+  std::int64_t sample_every = 0, vtk_every = 0;
+  int threads = 0;
+  bool quiet = false, no_plot = false;
+  std::filesystem::path out;
+  std::string params_file;  ///< the bond parameters applied ("" : the option defaults)
+  std::string note;         ///< a line for stderr about the bond parameters
+  [[nodiscard]] double r_contact() const { return contact_radius(cone); }
+};
+
+/// The calibrated parameter file for ice thickness h and particle diameter d, "" if none:
+/// docs/calibration/cone/h<h>_d<d>/params.json, h with %g, d with 3 decimals (trailing zeros
+/// dropped), e.g. h0.2_d0.1, h0.2_d0.067.
+inline std::string default_params_file(double h, double d) {
+  auto fmt = [](double x, const char* f) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, f, x);
+    std::string t = buf;
+    if (t.find('.') != std::string::npos) {
+      while (!t.empty() && t.back() == '0') t.pop_back();
+      if (!t.empty() && t.back() == '.') t.pop_back();
+    }
+    return t;
+  };
+  const auto p = (std::filesystem::path(ICEDEM_EXAMPLE_DIR) / ".." / ".." / "docs" / "calibration" /
+                  "cone" / ("h" + fmt(h, "%g") + "_d" + fmt(d, "%.3f")) / "params.json")
+                     .lexically_normal();
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+/// Reads and checks the options of add_ice_options (applies --params first). Sets the OpenMP
+/// thread count and creates the output directory.
+inline IceScene read_ice_scene(Options& o) {
+  IceScene s;
+  // Bond parameters: by default the calibration for this sheet's thickness and particle size
+  // (docs/calibration/cone/h<h>_d<d>/params.json: sigma_f = 0.6 MPa, sigma_c = 2.0 MPa with a
+  // bending beam of the sheet's own depth), when there is one; --params FILE names another,
+  // --params none keeps the built-in option defaults.
+  s.params_file = o.str("params");
+  bool no_calibration = false;
+  if (s.params_file.empty()) {
+    s.params_file =
+        default_params_file(o.positive("ice-thickness"), o.positive("particle-diameter"));
+    no_calibration = s.params_file.empty();
+  }
+  if (s.params_file == "none") s.params_file.clear();
+  if (!s.params_file.empty()) o.apply_params_file(s.params_file);
+  s.cone.alpha_deg = o.in_range("cone-angle", 0, 90, true, true);
+  s.cone.D = o.positive("waterline-diameter");
+  s.cone.DT = o.non_negative("neck-diameter");
+  if (!(s.cone.DT < s.cone.D))
+    throw UsageError("--neck-diameter = " + o.str("neck-diameter") +
+                     ": must be < --waterline-diameter = " + o.str("waterline-diameter"));
+  s.cone.depth = o.positive("cone-depth");
+  s.cone.leg = o.positive("leg-height");
+  s.h = o.positive("ice-thickness");
+  s.d = o.positive("particle-diameter");
+  if (s.h < s.d)
+    throw UsageError(
+        "--ice-thickness = " + o.str("ice-thickness") +
+        ": thinner than one particle (--particle-diameter = " + o.str("particle-diameter") + ")");
+  s.v = o.positive("ice-speed");
+  s.duration = o.non_negative("duration");
+  s.rho_i = o.positive("density");
+  s.rho_w = o.positive("water-density");
+  if (!(s.rho_i < s.rho_w))
+    throw UsageError(
+        "--density = " + o.str("density") +
+        ": ice must be lighter than water (--water-density = " + o.str("water-density") + ")");
+  s.sheet_length = o.non_negative("sheet-length");
+  s.sheet_width = o.non_negative("sheet-width");
+  s.gap = o.non_negative("gap");
+  s.threads = static_cast<int>(o.integer("threads", 0, 1024));
+  if (s.threads > 0) set_threads(s.threads);
+  s.quiet = o.flag_value("quiet");
+  s.no_plot = o.flag_value("no-plot");
+  s.out = o.str("out");
+
+  s.sheet.lattice = pack::parse_lattice(o.str("packing"));
+  s.sheet.jitter = o.in_range("jitter", 0, 0.2);
+  s.sheet.radius_scatter = o.in_range("radius-scatter", 0, 0.5, false, true);
+  s.sheet.seed = static_cast<std::uint64_t>(o.integer("seed", 0, 1LL << 62));
+  s.sheet.top = 0;
+  s.bp.bond_modulus = o.positive("bond-modulus");
+  s.bp.stiffness_ratio = o.positive("stiffness-ratio");
+  s.bp.radius_multiplier = o.in_range("bond-radius", 0, 2, true);
+  s.bp.bond_gap_tolerance = pack::bond_gap_tolerance(s.sheet.jitter, s.sheet.radius_scatter);
+  const double cov = o.in_range("strength-cov", 0, 0.5, false, true);
+  if (cov > 0) s.bp.scatter = {StrengthScatter::Kind::normal, cov, s.sheet.seed + 17};
+  s.mc = {o.positive("bond-tensile-strength"), o.positive("bond-shear-strength"),
+          o.non_negative("bond-friction")};
+  const MatchedStiffness k = bond_matched_contact(s.bp, 0.5 * s.d);
+  s.ice_ice.kn = k.kn;
+  s.ice_ice.ks = k.ks;
+  s.ice_ice.friction = o.non_negative("friction");
+  s.ice_ice.restitution = o.in_range("restitution", 0, 1, true);
+  s.ice_steel = s.ice_ice;
+  s.ice_steel.friction = o.non_negative("structure-friction");
+  s.wp.water_density = s.rho_w;
+  s.wp.drag_coefficient = o.non_negative("drag-coefficient");
+  s.damping = o.in_range("damping", 0, 1, false, true);
+  s.so.track_energy = true;
+  s.so.skin = 0.1 * s.d;
+  // Unbonded contacts occur only between broken pieces, which ride up a narrow cone in a single
+  // layer: the guard assumes two unbonded neighbours pressing a sphere at once (not the six of
+  // a dense granular pile), documented in the summary as contact_coordination.
+  s.so.contact_coordination = 2;
+
+  s.sigma_f = o.non_negative("flexural-strength");
+  if (s.sigma_f == 0) s.sigma_f = 0.6e6;
+  s.E_ice = o.non_negative("ice-modulus");
+  if (s.E_ice == 0) s.E_ice = pi / 4 * s.bp.bond_modulus;
+  s.timestep = o.non_negative("timestep");
+  s.timestep_fraction = o.in_range("timestep-fraction", 0, 1, true);
+  s.sample_every = o.integer("sample-every", 0, 1LL << 40);
+  s.vtk_every = o.integer("vtk-every", 0, 1LL << 40);
+  std::filesystem::create_directories(s.out);
+  if (!s.quiet && !s.params_file.empty()) {
+    // calibrated strengths hold for the particle size and sheet depth they were fitted at
+    std::ifstream pin(s.params_file);
+    std::stringstream pss;
+    pss << pin.rdbuf();
+    const auto kv = Json::parse_flat(pss.str(), "--params " + s.params_file);
+    auto num_of = [&](const char* key) {
+      const auto it = kv.find(key);
+      return it == kv.end() ? 0.0 : std::strtod(it->second.c_str(), nullptr);
+    };
+    const double cd = num_of("particle-diameter"), ch = num_of("calibration_bending_depth_m");
+    if ((cd > 0 && std::abs(cd - s.d) > 1e-6 * s.d) || (ch > 0 && std::abs(ch - s.h) > 1e-6 * s.h))
+      s.note = o.program() + ": note: the bond parameters in " + s.params_file +
+               " were calibrated for d = " + Json::num(cd) + " m, h = " + Json::num(ch) +
+               " m; this run has d = " + Json::num(s.d) + " m, h = " + Json::num(s.h) +
+               " m (calibrate for it: docs/calibration.md)\n";
+  }
+  if (!s.quiet && no_calibration)
+    s.note = o.program() + ": note: no calibrated bond parameters for h = " + Json::num(s.h) +
+             " m, d = " + Json::num(s.d) +
+             " m in docs/calibration/cone; the option defaults are used (calibrate: "
+             "docs/calibration.md)\n";
+  return s;
+}
+
+/// The time step (--timestep, or --timestep-fraction of the guard's critical step; a step above
+/// the limit is bad input) and the sampling interval in steps (--sample-every, or 1 ms).
+struct StepPlan {
+  TimestepChoice dt;
+  std::int64_t steps = 0, every = 1;
+};
+template <class Sim>
+StepPlan plan_steps(const IceScene& s, Sim& sim, double duration) {
+  StepPlan p;
+  try {
+    p.dt = pick_timestep(sim, s.timestep, s.timestep_fraction);
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--timestep: ") + e.what());
+  }
+  p.steps = static_cast<std::int64_t>(std::ceil(duration / p.dt.dt));
+  p.every = scene::sample_interval(p.dt.dt, s.sample_every);
+  return p;
+}
+
+/// Progress on stderr, 20 lines over the run (none when quiet): F_x of one structure.
+template <class Sim>
+auto ice_progress(const IceScene& s, const StepPlan& plan, std::string label, std::size_t id) {
+  return [&s, &plan, label = std::move(label), id, clock = Stopwatch{}](const Sim& sim) {
+    if (s.quiet || sim.steps() % std::max<std::int64_t>(1, plan.steps / 20) != 0) return;
+    std::cerr << "  " << label << ": t = " << sim.time()
+              << " s, F_x = " << sim.structure(id).force.x() << " N, broken " << sim.cracks().size()
+              << ", " << clock.seconds() << " s wall\n";
+  };
+}
+
+/// Energy ledger keys of a summary (the state at the end, the running sums, the balance).
+inline void put_energy(Json& j, const EnergyLedger& e, const EnergyLedger& e0, double balance) {
+  j.set("energy_balance_error", balance);
+  j.set("energy_kinetic_j", e.kinetic());
+  j.set("energy_potential_change_j", e.potential - e0.potential);
+  j.set("energy_bond_elastic_j", e.bond_elastic);
+  j.set("energy_contact_elastic_j", e.contact_elastic);
+  j.set("energy_work_driven_j", e.work_driven);
+  j.set("energy_work_drag_j", e.work_body);
+  j.set("energy_dissipated_contact_viscous_j", e.dissipated_viscous);
+  j.set("energy_dissipated_friction_j", e.dissipated_friction);
+  j.set("energy_dissipated_damping_j", e.dissipated_damping);
+  j.set("energy_released_by_breaks_j", e.released_by_breaks);
+}
+
+}  // namespace icedem::cli

@@ -1,0 +1,221 @@
+#pragma once
+// ParallelBond: the Potyondy-Cundall parallel bond with a breakage criterion, as a bond model
+// (bond/concept.hpp). Its kernel gathers a chunk's intact bonds into structure-of-arrays batches,
+// runs the vectorised update (bond/kernel.hpp), scatters the loads and checks the criterion.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "../core/error.hpp"
+#include "../core/random.hpp"
+#include "../core/types.hpp"
+#include "../particles/particle_store.hpp"
+#include "breakage.hpp"
+#include "concept.hpp"
+#include "kernel.hpp"
+#include "params.hpp"
+#include "store.hpp"
+
+namespace icedem {
+
+/// Parallel bond model with a breakage criterion (MohrCoulomb, TensionShear or NeverBreak).
+template <class S = double, class Breakage = MohrCoulomb<S>>
+struct ParallelBond {
+  static_assert(BreakagePolicy<Breakage, S>,
+                "ParallelBond: the breakage criterion needs `BreakCheck<S> check(const "
+                "BondStress<S>&, S scale_n, S scale_s) const` and `static constexpr bool "
+                "can_break` (bond/breakage.hpp)");
+  using breakage_type = Breakage;
+  using store_type = BondStore<S>;
+  static constexpr bool has_bonds = true;
+  static constexpr bool can_break = Breakage::can_break;
+  /// Bonds per vectorised batch (its buffers fit in L1).
+  static constexpr int batch = 64;
+
+  ParallelBondParams p;
+  Breakage breakage;
+  ParallelBond() = default;
+  ParallelBond(const ParallelBondParams& q, const Breakage& b) : p(q), breakage(b) { p.validate(); }
+
+  /// Per-area normal stiffness for a bond between spheres of radii ra, rb [Pa/m].
+  [[nodiscard]] S kn_bar(S ra, S rb) const {
+    return p.kn_per_area > 0 ? static_cast<S>(p.kn_per_area)
+                             : static_cast<S>(p.bond_modulus) / (ra + rb);
+  }
+  [[nodiscard]] S bond_radius(S ra, S rb) const {
+    return static_cast<S>(p.radius_multiplier) * std::min(ra, rb);
+  }
+
+  // ------------------------------------------------------------ the bond-model contract
+  [[nodiscard]] BondCreationLimits creation() const {
+    return {p.bond_gap_tolerance, p.max_bond_overlap};
+  }
+  [[nodiscard]] bool keep_compression_contact() const { return p.keep_compression_contact; }
+
+  /// Reference state of new bond k: L0 = the current distance, section and stiffnesses from
+  /// the radii, no load, the normal of the current configuration.
+  void init(store_type& st, const ParticleStore<S>& ps, index_t k) const {
+    const index_t i = st.a[static_cast<std::size_t>(k)], j = st.b[static_cast<std::size_t>(k)];
+    const Vec3<S> d = ps.x.col(j) - ps.x.col(i);
+    const S L = d.norm();
+    const S ri = ps.radius[i], rj = ps.radius[j];
+    st.L0[k] = L;
+    st.rbar[k] = bond_radius(ri, rj);
+    const S kn = kn_bar(ri, rj);
+    st.knbar[k] = kn;
+    st.ksbar[k] = kn / static_cast<S>(p.stiffness_ratio);
+    st.fn[k] = 0;
+    st.mt[k] = 0;
+    st.fs.col(k).setZero();
+    st.mb.col(k).setZero();
+    st.n_prev.col(k) = d / L;
+    st.intact[static_cast<std::size_t>(k)] = 1;
+  }
+
+  /// Draws the strength scatter once the bond list is final (not again after a restart).
+  void prepare(store_type& st) const {
+    const index_t m = st.size();
+    const auto& sc = p.scatter;
+    if (sc.kind == StrengthScatter::Kind::none || st.scale_n.size() == m) return;
+    Rng rng(sc.seed);
+    st.scale_n.resize(m);
+    st.scale_s.resize(m);
+    for (index_t k = 0; k < m; ++k) {
+      st.scale_n[k] = static_cast<S>(sc.draw(rng));
+      st.scale_s[k] = static_cast<S>(sc.draw(rng));
+    }
+  }
+
+  /// Bonds [k0, k1) in order, in batches: gather, the vectorised update, then the scatter and
+  /// the breakage check bond by bond. Returns the number of bonds marked to break.
+  index_t update(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1, S dt,
+                 std::uint8_t* const pend) const {
+    const S beta = static_cast<S>(p.moment_factor);
+    const bool absn = p.tensile_uses_abs_normal;
+    const bool scaled = st.scale_n.size() == st.size() && st.size() > 0;
+    // raw pointers in locals: a store through a byte pointer (the pending flags) may alias
+    // anything, which would make the compiler reload every member's data pointer per bond
+    const index_t* const A = st.a.data();
+    const index_t* const Bp = st.b.data();
+    const std::uint8_t* const intact = st.intact.data();
+    const S* const X = ps.x.data();
+    const S* const V = ps.v.data();
+    const S* const W = ps.omega.data();
+    const S* const R = ps.radius.data();
+    S* const F = ps.f.data();
+    S* const T = ps.torque.data();
+    S* const FN = st.fn.data();
+    S* const MT = st.mt.data();
+    S* const FS = st.fs.data();
+    S* const MB = st.mb.data();
+    S* const NP = st.n_prev.data();
+    const S* const L0 = st.L0.data();
+    const S* const RB = st.rbar.data();
+    const S* const KN = st.knbar.data();
+    const S* const KS = st.ksbar.data();
+    std::fill(pend + k0, pend + k1, std::uint8_t{0});
+    BondBatch<S, batch> B;
+    index_t idx[batch];
+    index_t broken = 0;
+    for (index_t k = k0; k < k1;) {
+      int nb = 0;
+      for (; k < k1 && nb < batch; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        if (!intact[ku]) continue;
+        const auto a = 3 * static_cast<std::size_t>(A[ku]),
+                   b = 3 * static_cast<std::size_t>(Bp[ku]);
+        const auto k3 = 3 * ku;
+        B.dx[nb] = X[b] - X[a], B.dy[nb] = X[b + 1] - X[a + 1], B.dz[nb] = X[b + 2] - X[a + 2];
+        B.vax[nb] = V[a], B.vay[nb] = V[a + 1], B.vaz[nb] = V[a + 2];
+        B.vbx[nb] = V[b], B.vby[nb] = V[b + 1], B.vbz[nb] = V[b + 2];
+        B.wax[nb] = W[a], B.way[nb] = W[a + 1], B.waz[nb] = W[a + 2];
+        B.wbx[nb] = W[b], B.wby[nb] = W[b + 1], B.wbz[nb] = W[b + 2];
+        B.ra[nb] = R[a / 3], B.rb[nb] = R[b / 3];
+        B.L0[nb] = L0[ku], B.rbar[nb] = RB[ku], B.knbar[nb] = KN[ku], B.ksbar[nb] = KS[ku];
+        B.fsx[nb] = FS[k3], B.fsy[nb] = FS[k3 + 1], B.fsz[nb] = FS[k3 + 2];
+        B.mbx[nb] = MB[k3], B.mby[nb] = MB[k3 + 1], B.mbz[nb] = MB[k3 + 2];
+        B.mt[nb] = MT[ku];
+        B.nx[nb] = NP[k3], B.ny[nb] = NP[k3 + 1], B.nz[nb] = NP[k3 + 2];
+        idx[nb++] = k;
+      }
+      parallel_bond_update_batch(B, nb, dt, beta, absn);
+      for (int j = 0; j < nb; ++j) {
+        const auto ku = static_cast<std::size_t>(idx[j]);
+        const auto a = 3 * static_cast<std::size_t>(A[ku]),
+                   b = 3 * static_cast<std::size_t>(Bp[ku]);
+        const auto k3 = 3 * ku;
+        FN[ku] = B.fn[j];
+        MT[ku] = B.mt[j];
+        FS[k3] = B.fsx[j], FS[k3 + 1] = B.fsy[j], FS[k3 + 2] = B.fsz[j];
+        MB[k3] = B.mbx[j], MB[k3 + 1] = B.mby[j], MB[k3 + 2] = B.mbz[j];
+        NP[k3] = B.nx[j], NP[k3 + 1] = B.ny[j], NP[k3 + 2] = B.nz[j];
+        F[a] -= B.Fx[j], F[a + 1] -= B.Fy[j], F[a + 2] -= B.Fz[j];
+        F[b] += B.Fx[j], F[b + 1] += B.Fy[j], F[b + 2] += B.Fz[j];
+        T[a] += B.tax[j], T[a + 1] += B.tay[j], T[a + 2] += B.taz[j];
+        T[b] += B.tbx[j], T[b + 1] += B.tby[j], T[b + 2] += B.tbz[j];
+        if constexpr (can_break) {
+          BondStress<S> s;
+          s.sigma_normal = B.sig_n[j];
+          s.sigma_bending = B.sig_b[j];
+          s.tau_shear = B.tau_s[j];
+          s.tau_twist = B.tau_t[j];
+          s.compression = B.comp[j];
+          const auto chk = scaled ? breakage.check(s, st.scale_n[static_cast<Eigen::Index>(ku)],
+                                                   st.scale_s[static_cast<Eigen::Index>(ku)])
+                                  : breakage.check(s);
+          if (chk.broken()) {
+            pend[ku] = static_cast<std::uint8_t>(chk.mode);
+            ++broken;
+          }
+        }
+      }
+    }
+    return broken;
+  }
+
+  /// The failing mode, its dominant term and ratio, and the strain energy of bond k now.
+  [[nodiscard]] BondBreak on_break(const store_type& st, const ParticleStore<S>&, index_t k) const {
+    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
+    const auto s =
+        bond_stress(sec, st.loads(k), static_cast<S>(p.moment_factor), p.tensile_uses_abs_normal);
+    const bool scaled = st.scale_n.size() == st.size();
+    const auto chk = scaled ? breakage.check(s, st.scale_n[k], st.scale_s[k]) : breakage.check(s);
+    return {chk.mode, chk.term, static_cast<double>(chk.ratio), energy(st, k)};
+  }
+  void release(store_type& st, index_t k) const {
+    st.fn[k] = 0;
+    st.mt[k] = 0;
+    st.fs.col(k).setZero();
+    st.mb.col(k).setZero();
+  }
+  [[nodiscard]] double energy(const store_type& st, index_t k) const {
+    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
+    return static_cast<double>(bond_energy(sec, st.knbar[k], st.ksbar[k], st.loads(k)));
+  }
+  /// k_n A, k_s A, k_s J, k_n I of bond k.
+  [[nodiscard]] LinkStiffness stiffness(const store_type& st, index_t k) const {
+    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
+    const double kn = static_cast<double>(st.knbar[k]), ks = static_cast<double>(st.ksbar[k]);
+    return {kn * static_cast<double>(sec.area), ks * static_cast<double>(sec.area),
+            ks * static_cast<double>(sec.polar), kn * static_cast<double>(sec.inertia)};
+  }
+  [[nodiscard]] bool finite(const store_type& st, index_t k) const {
+    return std::isfinite(st.fn[k]) && st.fs.col(k).allFinite() && st.mb.col(k).allFinite();
+  }
+};
+
+/// The axial stiffness of an intact bond between two spheres of radius R, K_n = k_n A =
+/// pi E_b lambda^2 R / 2 (from the bond modulus), and K_n / kappa: the contact stiffnesses that
+/// keep a pair as stiff in compression after its bond broke as before (physics.md 3).
+struct MatchedStiffness {
+  double kn, ks;
+};
+inline MatchedStiffness bond_matched_contact(const ParallelBondParams& bp, double R) {
+  const double kn = pi * bp.bond_modulus * R / 2 * bp.radius_multiplier * bp.radius_multiplier;
+  return {kn, kn / bp.stiffness_ratio};
+}
+
+static_assert(BondModel<ParallelBond<double>, double>);
+static_assert(BondModel<ParallelBond<float, TensionShear<float>>, float>);
+
+}  // namespace icedem

@@ -1,0 +1,248 @@
+#pragma once
+// Water (physics.md 6): buoyancy of the submerged spherical cap, quadratic water drag on the
+// submerged part, and the floating equilibria used to start level ice afloat.
+//
+// Frame: the water surface is the plane z = level (default 0), gravity acts along -z. A sphere
+// of radius R with centre height z has the submerged cap height
+//     h_s = clamp(R - (z - level), 0, 2R)
+// and the submerged volume V(h_s) = pi h_s^2 (3R - h_s) / 3 (0 above water, 4/3 pi R^3 below).
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <type_traits>
+
+#include "../core/error.hpp"
+#include "../core/types.hpp"
+#include "body_forces.hpp"
+
+namespace icedem {
+
+namespace water {
+
+/// Submerged cap height h_s = clamp(R - (z - level), 0, 2R) [m].
+template <class S>
+[[nodiscard]] inline S cap_height(S R, S z, S level) {
+  return std::clamp(R - (z - level), S(0), S(2) * R);
+}
+
+/// Volume of a spherical cap of height h (0 <= h <= 2R) of a sphere of radius R [m^3].
+template <class S>
+[[nodiscard]] inline S cap_volume(S R, S h) {
+  return S(pi) * h * h * (S(3) * R - h) / S(3);
+}
+
+/// Area of the circular segment of height h (0 <= h <= 2R) cut from a disc of radius R [m^2]:
+/// the projection of the submerged cap on a vertical plane.
+template <class S>
+[[nodiscard]] inline S segment_area(S R, S h) {
+  if (h <= S(0)) return 0;
+  if (h >= S(2) * R) return S(pi) * R * R;
+  const S c = R - h;  // signed distance of the chord from the centre
+  const S half_chord = std::sqrt(std::max(S(0), h * (S(2) * R - h)));
+  return R * R * std::acos(std::clamp(c / R, S(-1), S(1))) - c * half_chord;
+}
+
+/// Projection of the submerged cap on the horizontal plane [m^2]: the waterline disc pi a^2,
+/// a^2 = h (2R - h), while the equator is dry (h <= R), the full disc pi R^2 once it is wet.
+template <class S>
+[[nodiscard]] inline S plan_area(S R, S h) {
+  if (h <= S(0)) return 0;
+  if (h >= R) return S(pi) * R * R;
+  return S(pi) * h * (S(2) * R - h);
+}
+
+/// Integral of the cap volume from 0 to h: int_0^h V(t) dt = pi (R h^3 / 3 - h^4 / 12) [m^4].
+template <class S>
+[[nodiscard]] inline S cap_volume_integral(S R, S h) {
+  const S h3 = h * h * h;
+  return S(pi) * (R * h3 / S(3) - h3 * h / S(12));
+}
+
+}  // namespace water
+
+/// Buoyancy of a sphere: rho_w g V(h_s) along +z. The pressure resultant on a sphere passes
+/// through its centre (the centre of buoyancy lies on the vertical through the centre and the
+/// force is vertical), so it exerts no torque.
+///
+/// Conservative: potential(b) = rho_w g int_z^{z_top} V(z') dz', z_top = level + R (zero when
+/// fully emerged), whose -d/dz is the buoyancy force. With h = h_s(z) the closed form is
+///     U = rho_w g [ pi (R h^3 / 3 - h^4 / 12) + (4/3 pi R^3) max(0, level - R - z) ],
+/// a quartic in h while the sphere pierces the surface, continuing linearly once it is under
+/// water (U = rho_w g (4/3 pi R^3) (level - z) there).
+template <class S = double>
+struct Buoyancy {
+  struct params {
+    S water_density = 1025;                  ///< rho_w [kg/m^3]
+    S g = static_cast<S>(standard_gravity);  ///< gravitational acceleration magnitude [m/s^2]
+    S level = 0;                             ///< height of the water surface [m]
+  };
+  params p;
+  static constexpr bool conservative = true;
+
+  Buoyancy() : Buoyancy(params{}) {}
+  explicit Buoyancy(const params& q) : p(q) {
+    require_positive("buoyancy water_density", static_cast<double>(p.water_density));
+    require_non_negative("buoyancy g", static_cast<double>(p.g));
+    require_finite("buoyancy level", static_cast<double>(p.level));
+  }
+
+  /// Submerged volume of the sphere [m^3].
+  [[nodiscard]] S submerged_volume(S radius, S z) const {
+    return water::cap_volume(radius, water::cap_height(radius, z, p.level));
+  }
+  /// Vertical buoyancy force [N].
+  [[nodiscard]] S force(S radius, S z) const {
+    return p.water_density * p.g * submerged_volume(radius, z);
+  }
+
+  void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>&) const {
+    f.z() += force(b.radius, b.x.z());
+  }
+
+  /// Potential energy of the buoyancy force [J] (zero when the sphere is out of the water).
+  [[nodiscard]] S potential(const BodyState<S>& b) const {
+    const S R = b.radius, z = b.x.z();
+    const S h = water::cap_height(R, z, p.level);
+    const S below = std::max(S(0), p.level - R - z);  // depth of the top below the surface
+    return p.water_density * p.g *
+           (water::cap_volume_integral(R, h) + S(4.0 / 3.0 * pi) * R * R * R * below);
+  }
+};
+
+/// Quadratic water drag on the submerged part of a sphere, relative to a uniform current v_w:
+///     F = -1/2 rho_w C_d |u| A u,   u = v - v_w,   A = diag(A_h, A_h, A_v)
+/// with the submerged projected areas
+///     A_h = circular segment of height h_s of the sphere's vertical cross-section (the
+///           projection of the submerged cap on a vertical plane: exact for horizontal flow),
+///     A_v = pi a^2, a^2 = h_s (2R - h_s), while the equator is dry; pi R^2 once it is wet (the
+///           projection of the cap on the horizontal plane: exact for vertical flow).
+/// For an oblique u the area tensor combines the two per component: exact along the principal
+/// directions, isotropic (pi R^2) for a fully submerged sphere, zero out of the water, continuous
+/// in h_s, and always dissipative (F . u <= 0). The force acts through the centre (no torque).
+///
+/// Rotational drag (skin-friction torque of a spinning sphere, surface speed ~ omega R, stress
+/// ~ rho_w (omega R)^2 over an area ~ R^2 with lever arm ~ R), scaled by the wet fraction:
+///     T = -1/2 rho_w C_r R^5 (V_sub / V) |omega| omega.
+/// C_r is a model constant, not a calibration: the default only damps spins; set it per scene.
+///
+/// Not modelled: added mass, wave radiation, lift. Explicit in the velocity: the drag
+/// relaxation rate rho_w C_d A |u| / m must stay well below 2 / dt (it does for ice floes at
+/// DEM time steps). Non-conservative: its work is booked as external work in the ledger.
+template <class S = double>
+struct WaterDrag {
+  struct params {
+    S water_density = 1025;                  ///< rho_w [kg/m^3]
+    S drag_coefficient = S(0.8);             ///< C_d [-]
+    S rotational_drag_coefficient = S(0.1);  ///< C_r [-]
+    Vec3<S> current = Vec3<S>::Zero();       ///< water velocity v_w [m/s]
+    S level = 0;                             ///< height of the water surface [m]
+  };
+  params p;
+  static constexpr bool conservative = false;
+
+  WaterDrag() : WaterDrag(params{}) {}
+  explicit WaterDrag(const params& q) : p(q) {
+    require_positive("water drag water_density", static_cast<double>(p.water_density));
+    require_non_negative("water drag drag_coefficient", static_cast<double>(p.drag_coefficient));
+    require_non_negative("water drag rotational_drag_coefficient",
+                         static_cast<double>(p.rotational_drag_coefficient));
+    for (int k = 0; k < 3; ++k)
+      require_finite("water drag current", static_cast<double>(p.current[k]));
+    require_finite("water drag level", static_cast<double>(p.level));
+  }
+
+  /// Drag force on a sphere of radius R at height z moving with velocity v [N].
+  [[nodiscard]] Vec3<S> force(S R, S z, const Vec3<S>& v) const {
+    const S h = water::cap_height(R, z, p.level);
+    if (h <= S(0)) return Vec3<S>::Zero();
+    const Vec3<S> u = v - p.current;
+    const S k = S(-0.5) * p.water_density * p.drag_coefficient * u.norm();
+    const S ah = water::segment_area(R, h), av = water::plan_area(R, h);
+    return {k * ah * u.x(), k * ah * u.y(), k * av * u.z()};
+  }
+  /// Rotational drag torque on a sphere of radius R at height z spinning at omega [N m].
+  [[nodiscard]] Vec3<S> torque(S R, S z, const Vec3<S>& omega) const {
+    const S h = water::cap_height(R, z, p.level);
+    if (h <= S(0)) return Vec3<S>::Zero();
+    const S wet = water::cap_volume(R, h) / (S(4.0 / 3.0 * pi) * R * R * R);
+    const S R2 = R * R;
+    return (S(-0.5) * p.water_density * p.rotational_drag_coefficient * R2 * R2 * R * wet *
+            omega.norm()) *
+           omega;
+  }
+
+  void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>& t) const {
+    const S z = b.x.z();
+    if (water::cap_height(b.radius, z, p.level) <= S(0)) return;
+    f += force(b.radius, z, b.v);
+    t += torque(b.radius, z, b.omega);
+  }
+  [[nodiscard]] S potential(const BodyState<S>&) const { return 0; }
+};
+
+/// Gravity, buoyancy and drag of one body of water.
+template <class S = double>
+using Water = BodyForces<S, Gravity<S>, Buoyancy<S>, WaterDrag<S>>;
+
+/// Everything make_water needs; one density, one g and one level shared by all three forces.
+template <class S = double>
+struct WaterParams {
+  S water_density = 1025;                  ///< rho_w [kg/m^3]
+  S g = static_cast<S>(standard_gravity);  ///< [m/s^2], acting along -z
+  S level = 0;                             ///< water surface height [m]
+  S drag_coefficient = S(0.8);             ///< C_d [-]
+  S rotational_drag_coefficient = S(0.1);  ///< C_r [-]
+  Vec3<S> current = Vec3<S>::Zero();       ///< water velocity [m/s]
+};
+
+/// Consistent gravity + buoyancy + drag (validated by each force's constructor).
+template <class S = double>
+[[nodiscard]] Water<S> make_water(const WaterParams<S>& w = {}) {
+  require_non_negative("water g", static_cast<double>(w.g));
+  Gravity<S> grav;
+  grav.g = Vec3<S>(0, 0, -w.g);
+  return Water<S>(grav, Buoyancy<S>({w.water_density, w.g, w.level}),
+                  WaterDrag<S>({w.water_density, w.drag_coefficient, w.rotational_drag_coefficient,
+                                w.current, w.level}));
+}
+
+/// Draft of a floating sheet of thickness h [m]: h rho_i / rho_w (Archimedes); the sheet's
+/// bottom sits this far below the water surface. Requires rho_i < rho_w (it floats).
+template <std::floating_point S>
+[[nodiscard]] S floating_draft(S thickness, S rho_i, S rho_w) {
+  require_positive("floating_draft thickness", static_cast<double>(thickness));
+  require_positive("floating_draft rho_i", static_cast<double>(rho_i));
+  require_positive("floating_draft rho_w", static_cast<double>(rho_w));
+  require(rho_i < rho_w, "floating_draft rho_i", static_cast<double>(rho_i),
+          "< rho_w (a denser sheet does not float)");
+  return thickness * rho_i / rho_w;
+}
+
+/// Equilibrium height of a floating sphere's centre above the water surface [m] (negative when
+/// more than half is under water): V(h_s) = (rho_s / rho_w) 4/3 pi R^3, solved by bisection on
+/// h_s in [0, 2R] (V is increasing) to the resolution of double; returns R - h_s.
+template <std::floating_point S>
+[[nodiscard]] S sphere_floating_height(S radius, S rho_s, S rho_w) {
+  require_positive("sphere_floating_height radius", static_cast<double>(radius));
+  require_positive("sphere_floating_height rho_s", static_cast<double>(rho_s));
+  require_positive("sphere_floating_height rho_w", static_cast<double>(rho_w));
+  require(rho_s < rho_w, "sphere_floating_height rho_s", static_cast<double>(rho_s),
+          "< rho_w (a denser sphere sinks)");
+  const double R = static_cast<double>(radius);
+  const double target =
+      static_cast<double>(rho_s) / static_cast<double>(rho_w) * (4.0 / 3.0 * pi) * R * R * R;
+  double lo = 0, hi = 2 * R;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;  // the bracket cannot shrink further
+    (water::cap_volume(R, mid) < target ? lo : hi) = mid;
+  }
+  return static_cast<S>(R - 0.5 * (lo + hi));
+}
+
+static_assert(BodyForcePolicy<Buoyancy<double>, double>);
+static_assert(BodyForcePolicy<WaterDrag<double>, double>);
+static_assert(BodyForcePolicy<Water<double>, double>);
+static_assert(BodyForcePolicy<Water<float>, float>);
+
+}  // namespace icedem

@@ -1,0 +1,225 @@
+#pragma once
+// Level ice afloat against structures (Di et al. 2017, section 4): the scene the cone and
+// multi-leg programs share, as library calls.
+//
+// - LevelIce: the ice, the water, the bonds, the contacts and the numerics of a floating sheet;
+// - floating_sheet(): a level-ice sheet in floating equilibrium, drifting at v, its upstream
+//   column velocity-driven (the far ice field);
+// - IceSim / make_ice_sim(): the simulation (ParallelBond + MohrCoulomb, LinearContact, CellList,
+//   Water, VelocityVerlet) with every touching pair bonded; with_damping() picks the null
+//   damping policy unless local damping is asked for;
+// - ConeGeometry: an upward-breaking cone and the radius a floating sheet meets;
+// - settled_time(), iso_numbers(): when a structure's statistics start, and ISO 19906 for the
+//   same inputs;
+// - run_recorded(): the time loop with the load recorder and an optional frame series.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <utility>
+
+#include "../analysis/ice_load.hpp"
+#include "../analysis/iso19906.hpp"
+#include "../analysis/load_recorder.hpp"
+#include "../bond/parallel_bond.hpp"
+#include "../broadphase/cell_list.hpp"
+#include "../contact/linear.hpp"
+#include "../forces/damping.hpp"
+#include "../forces/water.hpp"
+#include "../geometry/profile.hpp"
+#include "../io/frame_series.hpp"
+#include "../particles/packing.hpp"
+#include "../sim/simulation.hpp"
+#include "../sim/timestep_pick.hpp"
+
+namespace icedem::scene {
+
+/// An upward-breaking cone (geom::upward_cone); lengths in metres, the angle in degrees.
+struct ConeGeometry {
+  double alpha_deg = 60, D = 1, DT = 0.4, depth = 0.5, leg = 1.5;
+  [[nodiscard]] geom::Profile<double> at(double x, double y) const {
+    return geom::upward_cone<double>(D, alpha_deg, DT, depth, leg, x, y);
+  }
+  /// The cone's radius at the sheet's draft h rho_i / rho_w (an upward cone widens downward):
+  /// the widest part of the cone a floating sheet of thickness h can touch.
+  [[nodiscard]] double contact_radius(double h, double rho_i, double rho_w) const {
+    return 0.5 * D + h * rho_i / rho_w / std::tan(alpha_deg * pi / 180.0);
+  }
+};
+
+/// A floating level-ice sheet's physics and numerics (SI units).
+struct LevelIce {
+  double h = 0.2;         ///< ice thickness [m]
+  double d = 0.1;         ///< particle diameter [m]
+  double v = 0.8;         ///< drift speed along +x [m/s]
+  double rho_i = 920;     ///< ice density [kg/m^3]
+  double rho_w = 1025;    ///< water density [kg/m^3]
+  pack::SheetSpec sheet;  ///< lattice, jitter, radius scatter, seed (size: floating_sheet)
+  ParallelBondParams bp;  ///< bonds
+  MohrCoulomb<double>::params mc{};
+  LinearContact<double>::params ice_ice{}, ice_steel{};  ///< sphere-sphere, sphere-structure
+  WaterParams<double> wp;                                ///< water (density, drag, current)
+  double damping = 0;    ///< Cundall local damping alpha (0: the null policy)
+  SimulationOptions so;  ///< numerics (skin, energy ledger, guard's coordination)
+  /// The widest radius of a cone the sheet meets.
+  [[nodiscard]] double contact_radius(const ConeGeometry& c) const {
+    return c.contact_radius(h, rho_i, rho_w);
+  }
+};
+
+using IceBond = ParallelBond<double, MohrCoulomb<double>>;
+template <class Damping>
+using IceSim = Simulation<double, LinearContact<double>, IceBond, CellList, Water<double>, Damping,
+                          VelocityVerlet>;
+
+/// The sheet: level ice of length x width, its downstream edge at x_front, centred on y_centre,
+/// in floating equilibrium (bisection on the vertical offset until the spheres' buoyancy equals
+/// their weight: exact for the discrete sheet, not just h rho_i / rho_w), drifting at v along +x,
+/// its upstream column (x < x_min + d / 2) velocity-driven. *driven receives that column's size.
+inline ParticleStore<double> floating_sheet(const LevelIce& s, double x_front, double y_centre,
+                                            double length, double width,
+                                            index_t* driven = nullptr) {
+  pack::SheetSpec sp = s.sheet;
+  sp.thickness = s.h;
+  sp.diameter = s.d;
+  sp.length = length;
+  sp.width = width;
+  sp.x0 = x_front - length;
+  auto pk = pack::level_ice<double>(sp);
+  ParticleStore<double> ps;
+  ps.append(pk.positions, pk.radii, s.rho_i);
+  ps.x.row(1).array() += y_centre;
+  {
+    const Buoyancy<double> b({s.rho_w, standard_gravity, 0.0});
+    double weight = 0;
+    for (index_t i = 0; i < ps.size(); ++i) weight += ps.mass[i] * standard_gravity;
+    auto lift = [&](double dz) {
+      double f = 0;
+      for (index_t i = 0; i < ps.size(); ++i) f += b.force(ps.radius[i], ps.x(2, i) + dz);
+      return f - weight;
+    };
+    double lo = -s.h - s.d, hi = s.h + s.d;
+    for (int it = 0; it < 100; ++it) ((lift(0.5 * (lo + hi)) > 0) ? lo : hi) = 0.5 * (lo + hi);
+    ps.x.row(2).array() += 0.5 * (lo + hi);
+  }
+  const double xmin = ps.x.row(0).minCoeff();
+  index_t n = 0;
+  for (index_t i = 0; i < ps.size(); ++i) {
+    ps.v(0, i) = s.v;  // the whole sheet drifts
+    if (ps.x(0, i) < xmin + 0.5 * s.d) {
+      ps.set_driven(i, {s.v, 0, 0});
+      ++n;
+    }
+  }
+  if (driven) *driven = n;
+  return ps;
+}
+
+/// The simulation of a sheet (every touching pair bonded); add the structures to it.
+template <class Damping>
+std::unique_ptr<IceSim<Damping>> make_ice_sim(const LevelIce& s, ParticleStore<double> ps,
+                                              Damping damping) {
+  auto sim = std::make_unique<IceSim<Damping>>(std::move(ps), LinearContact<double>(s.ice_ice),
+                                               IceBond(s.bp, MohrCoulomb<double>(s.mc)), CellList{},
+                                               make_water(s.wp), damping, VelocityVerlet{}, s.so);
+  sim->bond_touching();
+  return sim;
+}
+
+/// Calls f(NoDamping{}) or f(LocalDamping(alpha)): no damping policy at all unless asked for
+/// (a null policy costs nothing).
+template <class F>
+auto with_damping(double alpha, F&& f) {
+  if (alpha > 0) return f(LocalDamping(alpha));
+  return f(NoDamping{});
+}
+
+/// When a structure's statistics start: the sheet edge reaches it (gap / v after the start,
+/// plus travel / v for a structure that far downstream of the first one), and the first impact
+/// of the square-cut edge (the sheet's first 2 h of travel) has passed: it is an artefact of
+/// the start, not a breaking cycle.
+inline double settled_time(const LevelIce& s, double gap, double travel = 0) {
+  return (gap + travel) / s.v + 2 * s.h / s.v;
+}
+
+/// ISO 19906 (Croasdale, Ralston) and the IEC breaking-frequency band for the same inputs, one
+/// cone in level ice (narrow cone, D / h < 30: the broken ice clears, no rubble to push or lift).
+struct IsoNumbers {
+  iso::CroasdaleTerms croasdale;
+  iso::RalstonTerms ralston;
+  iso::FrequencyBand band;
+};
+inline IsoNumbers iso_numbers(const LevelIce& s, const ConeGeometry& cone, double sigma_f,
+                              double E) {
+  iso::ConeIceInput in;
+  in.h = s.h;
+  in.D = cone.D;
+  in.D_T = cone.DT;
+  in.alpha = cone.alpha_deg;
+  in.mu = s.ice_steel.friction;
+  in.mu_i = s.ice_ice.friction;
+  in.sigma_f = sigma_f;
+  in.E = E;
+  in.rho_i = s.rho_i;
+  in.rho_w = s.rho_w;
+  in.h_r = s.h;  // ride-up thickness = the level ice thickness (narrow cone: no rubble pile)
+  in.e = 0.0;
+  iso::CroasdaleOptions co;
+  co.pushing = false;
+  co.lifting = false;
+  return {iso::croasdale(in, co), iso::ralston(in, {}), iso::breaking_frequency_band(s.v, s.h)};
+}
+
+/// Steps per load sample: `requested`, or as many as make 1 ms when 0.
+inline std::int64_t sample_interval(double dt, std::int64_t requested) {
+  if (requested > 0) return requested;
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(1e-3 / dt)));
+}
+
+/// What run_recorded measured.
+struct RunResult {
+  double wall_s = 0;
+  double vmax = 0;  ///< fastest free particle at the samples [m/s]
+  double energy_balance_error = 0;
+  EnergyLedger energy_start, energy_end;  ///< the ledger before the first and after the last step
+};
+
+/// The time loop up to step `steps` (a restored simulation goes on from the step it holds):
+/// steps of dt, loads accumulated every step and sampled every `every` steps, frames when the
+/// series is given, progress(sim) after every step (print from it as you like).
+template <class Sim, class Progress>
+RunResult run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
+                       load::LoadRecorder& rec, io::FrameSeries<Sim>* frames, Progress&& progress) {
+  RunResult r;
+  // a simulation restored from a checkpoint is initialized already and goes on from the step
+  // it holds: initializing it again would rebuild its neighbour lists
+  if (!sim.initialized()) sim.initialize();
+  r.energy_start = sim.energy();
+  const double e0_total = r.energy_start.total();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t st = sim.steps() + 1; st <= steps; ++st) {
+    sim.step(dt);
+    rec.accumulate(sim);
+    if (st % every == 0) {
+      rec.sample(sim);
+      // the fastest free particle (stability: nothing may be flung off)
+      const auto& p = sim.particles();
+      for (index_t i = 0; i < p.size(); ++i)
+        if (p.motion[static_cast<std::size_t>(i)] == Motion::free)
+          r.vmax = std::max(r.vmax, p.v.col(i).norm());
+    }
+    if (frames) frames->maybe(sim);
+    progress(sim);
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.close();
+  const auto e = sim.energy();
+  r.energy_end = e;
+  const double turnover = e.dissipated() + std::abs(e.work_in());
+  r.energy_balance_error = turnover > 0 ? std::abs(e.total() - e0_total) / turnover : 0.0;
+  return r;
+}
+
+}  // namespace icedem::scene

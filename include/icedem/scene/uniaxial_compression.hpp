@@ -1,0 +1,109 @@
+#pragma once
+// The numerical uniaxial compression test of Di et al. 2017: a bonded prism between two rigid
+// platens (geom::Box), the bottom one fixed, the top one moving down at the loading speed
+// (reached after a linear ramp), strain controlled.
+//
+// Measured each step: the platen strain (travel / height), the specimen's own strain from gauge
+// layers (the spheres within 0.75 d of the top and bottom surfaces: the platen indentation left
+// out), the stress (top platen force / cross-section). The test ends once the stress has fallen
+// below stop_fraction of the peak after the peak (with a bond broken), or at max_strain.
+// Results: sigma_c (the peak), Young's modulus from the rising branch (20-50 % of the peak).
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "../geometry/primitives.hpp"
+#include "lab.hpp"
+
+namespace icedem::scene {
+
+struct CompressionSpec {
+  double width = 0.3, depth = 0.3, height = 0.6;
+  double speed = 0.05, ramp_time = 0.002, max_strain = 0.01, stop_fraction = 0.5;
+};
+
+class UniaxialCompression {
+ public:
+  UniaxialCompression(const LabMaterial& m, const CompressionSpec& c)
+      : spec_(c),
+        sim_(make_lab_simulation<double>(m, lab_packing(m, {c.width, c.depth, c.height}))) {
+    ex_ = extents(sim_.particles());
+    const double w = ex_.size().x(), dp = ex_.size().y(), h = ex_.size().z();
+    const double margin = 0.5 * std::max(w, dp), t = std::max(m.diameter, 0.1 * h);
+    const Vec3<double> lo = ex_.lo, hi = ex_.hi;
+    geom::Box<double> bottom{{lo.x() - margin, lo.y() - margin, lo.z() - t},
+                             {hi.x() + margin, hi.y() + margin, lo.z()}};
+    geom::Box<double> top{{lo.x() - margin, lo.y() - margin, hi.z()},
+                          {hi.x() + margin, hi.y() + margin, hi.z() + t}};
+    const auto law = lab_contact<double>(m, m.platen_friction);
+    ib_ = sim_.add_structure(bottom, law, "bottom_platen");
+    it_ = sim_.add_structure(top, law, "top_platen", Vec3<double>(0, 0, -c.speed));
+    // gauge layers: particles whose centre lies within 0.75 d of the top / bottom surface
+    const auto& p0 = sim_.particles();
+    for (index_t i = 0; i < p0.size(); ++i) {
+      if (p0.x(2, i) >= hi.z() - 0.75 * m.diameter) gtop_.push_back(i);
+      if (p0.x(2, i) <= lo.z() + 0.75 * m.diameter) gbot_.push_back(i);
+    }
+    gauge0_ = mean_z(gtop_) - mean_z(gbot_);
+  }
+
+  [[nodiscard]] LabSim<double>& sim() { return sim_; }
+  [[nodiscard]] const LabSim<double>& sim() const { return sim_; }
+  [[nodiscard]] const Extents& extents_m() const { return ex_; }
+  [[nodiscard]] double area() const { return ex_.size().x() * ex_.size().y(); }
+  [[nodiscard]] double height() const { return ex_.size().z(); }
+  [[nodiscard]] std::size_t top_platen() const { return it_; }
+  [[nodiscard]] std::size_t bottom_platen() const { return ib_; }
+  /// Steps to max_strain (plus half the ramp) at dt.
+  [[nodiscard]] std::int64_t max_steps(double dt) const {
+    return static_cast<std::int64_t>(std::ceil(
+               (spec_.max_strain * height() / spec_.speed + 0.5 * spec_.ramp_time) / dt)) +
+           1;
+  }
+
+  /// One step with the ramped platen speed; the sample is recorded. Returns whether the stress
+  /// has dropped past the peak (the test is over).
+  bool step(double dt) {
+    sim_.structure(it_).velocity =
+        Vec3<double>(0, 0, -spec_.speed * ramp_factor(sim_.time() + 0.5 * dt, spec_.ramp_time));
+    sim_.step(dt);
+    const auto& top_s = sim_.structure(it_);
+    const double u = -top_s.displacement.z();
+    const double e = u / height();
+    const double sig = top_s.force.z() / area();
+    const double ge = 1.0 - (mean_z(gtop_) - mean_z(gbot_)) / gauge0_;
+    strain.push_back(e);
+    specimen_strain.push_back(ge);
+    stress.push_back(sig);
+    broken.push_back(sim_.cracks().size());
+    if (sig > peak) peak = sig, ipeak = stress.size() - 1;
+    return peak > 0 && sim_.cracks().size() > 0 && e > strain[ipeak] &&
+           sig < spec_.stop_fraction * peak;
+  }
+
+  // the history, one sample per step
+  std::vector<double> strain, specimen_strain, stress;
+  std::vector<std::size_t> broken;
+  double peak = 0;
+  std::size_t ipeak = 0;
+
+  [[nodiscard]] LineFit modulus() const { return rising_fit(strain, stress, ipeak); }
+  [[nodiscard]] LineFit specimen_modulus() const {
+    return rising_fit(specimen_strain, stress, ipeak);
+  }
+
+ private:
+  [[nodiscard]] double mean_z(const std::vector<index_t>& g) const {
+    double z = 0;
+    for (index_t i : g) z += sim_.particles().x(2, i);
+    return z / static_cast<double>(g.size());
+  }
+  CompressionSpec spec_;
+  LabSim<double> sim_;
+  Extents ex_;
+  std::size_t ib_ = 0, it_ = 0;
+  std::vector<index_t> gtop_, gbot_;
+  double gauge0_ = 0;
+};
+
+}  // namespace icedem::scene

@@ -1,0 +1,188 @@
+#pragma once
+// The contact stage: sphere-sphere contacts between spheres that no intact bond joins. It owns
+// the neighbour list (rebuilt by the broadphase with the tangential histories carried over),
+// the list of active pairs and its edge colouring, and the pairs whose bond broke since the
+// last rebuild.
+//
+// Determinism: active pairs are scattered colour by colour (no two pairs of a colour share a
+// particle), the broken pairs serially in break order.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "../../bond/coloring.hpp"
+#include "../../broadphase/neighbor_list.hpp"
+#include "../../contact/contact_law.hpp"
+#include "../../core/parallel.hpp"
+#include "../../particles/particle_store.hpp"
+#include "../energy.hpp"
+
+namespace icedem::detail {
+
+template <class S>
+class ContactStage {
+ public:
+  /// A pair whose bond broke since the last rebuild: its entry in the neighbour list.
+  struct BrokenPair {
+    index_t i, j, entry;
+  };
+  NeighborList nl;                           ///< half list of the last rebuild
+  Mat3X<S> hist;                             ///< tangential spring per neighbour entry
+  std::vector<index_t> row;                  ///< the lower index of each entry
+  std::vector<index_t> act_u, act_v, act_e;  ///< active pairs (not bonded) and their entries
+  std::vector<index_t> color_offset{0}, order;
+  std::vector<BrokenPair> broken;
+  index_t active = 0;  ///< pairs in contact, last step
+  double elastic = 0;  ///< elastic energy of the contacts, last step [J]
+
+  /// New neighbour list from the broadphase; histories carried over by (i, j); the active pairs
+  /// are those that skip(i, j) does not exclude (an intact bond joins them).
+  template <class Broadphase, class Skip>
+  void rebuild(Broadphase& bp, const ParticleStore<S>& p, S skin, Skip&& skip) {
+    broken.clear();
+    // keep the old histories keyed by (i, j) to carry them over
+    NeighborList old_nl = std::move(nl);
+    Mat3X<S> old_hist = std::move(hist);
+    nl = NeighborList{};
+    bp.build(p.x, p.radius, skin, nl);
+    const std::size_t e = nl.nbr.size();
+    hist.setZero(3, static_cast<Eigen::Index>(e));
+    row.resize(e);
+    const index_t n = p.size();
+    ICEDEM_OMP_FOR(n)
+    for (index_t i = 0; i < n; ++i) {
+      const auto b0 = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i)]);
+      const auto b1 = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i) + 1]);
+      for (std::size_t q = b0; q < b1; ++q) row[q] = i;
+      if (static_cast<std::size_t>(i) + 1 >= old_nl.offset.size()) continue;
+      // merge the sorted old and new rows
+      auto o = static_cast<std::size_t>(old_nl.offset[static_cast<std::size_t>(i)]);
+      const auto o1 = static_cast<std::size_t>(old_nl.offset[static_cast<std::size_t>(i) + 1]);
+      for (std::size_t q = b0; q < b1 && o < o1; ++q) {
+        while (o < o1 && old_nl.nbr[o] < nl.nbr[q]) ++o;
+        if (o < o1 && old_nl.nbr[o] == nl.nbr[q])
+          hist.col(static_cast<Eigen::Index>(q)) = old_hist.col(static_cast<Eigen::Index>(o));
+      }
+    }
+    act_u.clear();
+    act_v.clear();
+    act_e.clear();
+    for (std::size_t q = 0; q < e; ++q) {
+      const index_t i = row[q], j = nl.nbr[q];
+      if (skip(i, j)) continue;
+      act_u.push_back(i);
+      act_v.push_back(j);
+      act_e.push_back(static_cast<index_t>(q));
+    }
+    // the previous list and the colouring masks are scratch of the rebuild: they go out of
+    // scope here (about 120 bytes per particle between rebuilds; docs/performance.md)
+    recolor(n);
+  }
+  /// The edge colouring of the active pairs (a function of the list alone).
+  void recolor(index_t n) {
+    std::vector<std::uint64_t> mask;
+    std::vector<std::uint8_t> colors;
+    color_pairs(n, act_u, act_v, color_offset, order, mask, colors);
+  }
+  /// The pair (a, b) lost its bond: a contact candidate at once, without a rebuild, when its
+  /// entry is in the neighbour list (it was bonded, hence near); if it is not, it is out of
+  /// reach and the next regular rebuild finds it.
+  void broke(index_t a, index_t b) {
+    if (static_cast<std::size_t>(a) + 1 >= nl.offset.size()) return;
+    const auto r0 = nl.nbr.begin() + nl.offset[static_cast<std::size_t>(a)];
+    const auto r1 = nl.nbr.begin() + nl.offset[static_cast<std::size_t>(a) + 1];
+    const auto it = std::lower_bound(r0, r1, b);
+    if (it != r1 && *it == b) broken.push_back({a, b, static_cast<index_t>(it - nl.nbr.begin())});
+  }
+
+  /// Every active contact's loads, colour by colour, then the broken pairs in break order.
+  /// Bonded(i, j) says whether an intact bond joins i and j (with compress_only: such a pair
+  /// keeps a normal compression contact beside its bond, no friction).
+  template <bool Energy, class Law, class Bonded>
+  void compute(const Law& law, ParticleStore<S>& p, const Mat3X<S>& vpred, S dt, bool pred,
+               bool compress_only, Bonded&& bonded, EnergyLedger& ledger) {
+    const index_t ncol = static_cast<index_t>(color_offset.size()) - 1;
+    StageSums tot;
+    for (index_t c = 0; c < ncol; ++c) {
+      const index_t b0 = color_offset[static_cast<std::size_t>(c)],
+                    b1 = color_offset[static_cast<std::size_t>(c) + 1];
+      parallel_accumulate(
+          b1 - b0 >= parallel_threshold, b0, b1, tot,
+          [&](std::int64_t q, StageSums& acc) ICEDEM_LAMBDA_INLINE {
+            const auto a = static_cast<std::size_t>(order[static_cast<std::size_t>(q)]);
+            Sums sum;
+            entry<Energy>(law, p, vpred, act_u[a], act_v[a], static_cast<Eigen::Index>(act_e[a]),
+                          dt, pred, compress_only, bonded, sum);
+            acc.el += sum.el, acc.dv += sum.dv, acc.df += sum.df, acc.count += sum.active;
+          });
+    }
+    double el = tot.el, dv = tot.dv, df = tot.df;
+    auto act = static_cast<index_t>(tot.count);
+    // pairs whose bond broke since the last rebuild, serially in break order (deterministic);
+    // the next rebuild puts them into the coloured lists with their history
+    Sums extra;
+    for (const auto& [i, j, e] : broken)
+      entry<Energy>(law, p, vpred, i, j, static_cast<Eigen::Index>(e), dt, pred, compress_only,
+                    bonded, extra);
+    el += extra.el, dv += extra.dv, df += extra.df, act += extra.active;
+    active = act;
+    if constexpr (Energy) {
+      elastic = el;
+      ledger.dissipated_viscous += dv;
+      ledger.dissipated_friction += df;
+    }
+  }
+
+ private:
+  struct Sums {
+    double el = 0, dv = 0, df = 0;
+    index_t active = 0;
+  };
+  /// One contact (neighbour entry e between i < j); scatters its loads.
+  template <bool Energy, class Law, class Bonded>
+  ICEDEM_INLINE void entry(const Law& law, ParticleStore<S>& p, const Mat3X<S>& vpred, index_t i,
+                           index_t j, Eigen::Index e, S dt, bool pred, bool compress_only,
+                           Bonded&& bonded, Sums& sum) {
+    const Vec3<S> d = p.x.col(j) - p.x.col(i);
+    const S rsum = p.radius[i] + p.radius[j];
+    const S d2 = dot3(d, d);
+    if (d2 >= rsum * rsum) {
+      if constexpr (Energy) sum.df += static_cast<double>(law.separation_energy(hist.col(e)));
+      hist.col(e).setZero();
+      return;
+    }
+    const S L = std::sqrt(d2);
+    const Vec3<S> n = d / L;
+    const S delta = rsum - L;
+    const Vec3<S> xc = p.x.col(i) + (p.radius[i] - S(0.5) * delta) * n;
+    const Vec3<S> ri = xc - p.x.col(i), rj = xc - p.x.col(j);
+    const Vec3<S> vrel =
+        (p.v.col(j) + cross3(p.omega.col(j), rj)) - (p.v.col(i) + cross3(p.omega.col(i), ri));
+    const S vn = dot3(vrel, n);
+    const Vec3<S> vt = vrel - vn * n;
+    const S vn_end = pred ? dot3(Vec3<S>(vpred.col(j) - vpred.col(i)), n) : vn;
+    const S im = p.inv_mass[i] + p.inv_mass[j];
+    const S meff = im > S(0) ? S(1) / im : p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const S reff = p.radius[i] * p.radius[j] / rsum;
+    Vec3<S> h = hist.col(e);
+    ContactForce<S> cf = law(delta, -vn_end, n, vt, meff, reff, dt, h);
+    if (compress_only && bonded(i, j)) {  // beside a bond: normal compression only
+      cf.ft.setZero();
+      h.setZero();
+    }
+    hist.col(e) = h;
+    const Vec3<S> fj = cf.fn * n + cf.ft;
+    p.f.col(i) -= fj;
+    p.f.col(j) += fj;
+    p.torque.col(i) -= cross3(ri, fj);
+    p.torque.col(j) += cross3(rj, fj);
+    ++sum.active;
+    if constexpr (Energy) {
+      sum.el += static_cast<double>(cf.elastic);
+      sum.dv += static_cast<double>(cf.dissipated_viscous);
+      sum.df += static_cast<double>(cf.dissipated_friction);
+    }
+  }
+};
+
+}  // namespace icedem::detail

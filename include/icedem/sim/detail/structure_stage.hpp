@@ -1,0 +1,186 @@
+#pragma once
+// The structure stage: sphere-structure contacts. StructureOf<S, Shape, Law> implements a
+// structure's model (geometry/structure.hpp) for one shape and one contact law: the loop over
+// the structure's candidate spheres is compiled for them, and the stage calls it once per
+// structure and step.
+//
+// Determinism: the spheres' loads are written per candidate (each sphere once per structure);
+// the body's force and moment are summed serially in candidate order.
+#include <memory>
+#include <typeinfo>
+#include <utility>
+#include <vector>
+
+#include "../../contact/contact_law.hpp"
+#include "../../core/parallel.hpp"
+#include "../../geometry/structure.hpp"
+#include "../../particles/particle_store.hpp"
+#include "../energy.hpp"
+
+namespace icedem::detail {
+
+template <class S, class G, class Law>
+class StructureOf final : public StructureModel<S> {
+ public:
+  StructureOf(G g, Law law) : g_(std::move(g)), law_(std::move(law)) {}
+
+  [[nodiscard]] geom::SurfacePoint<S> closest(const Vec3<S>& p) const override {
+    return g_.closest(p);
+  }
+  void mark_near(const ParticleStore<S>& p, const Vec3<S>& disp, S skin,
+                 std::vector<std::uint8_t>& near) const override {
+    const index_t n = p.size();
+    ICEDEM_OMP_FOR(n)
+    for (index_t i = 0; i < n; ++i) {
+      const auto sp = g_.closest(Vec3<S>(p.x.col(i) - disp));
+      if (sp.distance < p.radius[i] + skin) near[static_cast<std::size_t>(i)] = 1;
+    }
+  }
+  StageSums contacts(ParticleStore<S>& p, Structure<S>& s, const Mat3X<S>& vpred, bool pred, S dt,
+                     bool energy) const override {
+    return energy ? run<true>(p, s, vpred, pred, dt) : run<false>(p, s, vpred, pred, dt);
+  }
+  [[nodiscard]] double max_normal_stiffness(S m, S r) const override {
+    return static_cast<double>(law_.max_normal_stiffness(m, r));
+  }
+  [[nodiscard]] double max_tangential_stiffness(S m, S r) const override {
+    return static_cast<double>(law_.max_tangential_stiffness(m, r));
+  }
+  [[nodiscard]] double damping_ratio() const override {
+    return static_cast<double>(law_.damping_ratio());
+  }
+  [[nodiscard]] const std::type_info& law_type() const override { return typeid(Law); }
+  [[nodiscard]] const std::type_info& shape_type() const override { return typeid(G); }
+  [[nodiscard]] const void* law_ptr() const override { return &law_; }
+  [[nodiscard]] const void* shape_ptr() const override { return &g_; }
+
+ private:
+  template <bool Energy>
+  StageSums run(ParticleStore<S>& p, Structure<S>& s, const Mat3X<S>& vpred, bool pred,
+                S dt) const {
+    const auto nc = static_cast<index_t>(s.candidates.size());
+    StageSums sums;
+    parallel_accumulate(
+        nc >= parallel_threshold, 0, nc, sums,
+        [&](std::int64_t qq, StageSums& acc) ICEDEM_LAMBDA_INLINE {
+          const auto q = static_cast<Eigen::Index>(qq);
+          const index_t i = s.candidates[static_cast<std::size_t>(q)];
+          auto sp = g_.closest(Vec3<S>(p.x.col(i) - s.displacement));
+          const S delta = p.radius[i] - sp.distance;
+          if (delta <= S(0)) {
+            if constexpr (Energy)
+              acc.df += static_cast<double>(law_.separation_energy(s.history.col(q)));
+            s.history.col(q).setZero();
+            s.buf_force.col(q).setZero();
+            return;
+          }
+          const Vec3<S> n = -sp.normal;  // from the sphere (i) to the body (j)
+          const Vec3<S> xc = p.x.col(i) + (p.radius[i] - S(0.5) * delta) * n;
+          const Vec3<S> vrel =
+              s.velocity - (p.v.col(i) + p.omega.col(i).cross(Vec3<S>(xc - p.x.col(i))));
+          const S vn = vrel.dot(n);
+          const Vec3<S> vt = vrel - vn * n;
+          const S vn_end = pred ? Vec3<S>(s.velocity - vpred.col(i)).dot(n) : vn;
+          Vec3<S> h = s.history.col(q);
+          const ContactForce<S> cf = law_(delta, -vn_end, n, vt, p.mass[i], p.radius[i], dt, h);
+          s.history.col(q) = h;
+          const Vec3<S> fbody = cf.fn * n + cf.ft;
+          p.f.col(i) -= fbody;
+          p.torque.col(i) += Vec3<S>(xc - p.x.col(i)).cross(Vec3<S>(-fbody));
+          s.buf_force.col(q) = fbody;
+          s.buf_point.col(q) = xc;
+          ++acc.count;
+          if constexpr (Energy) {
+            acc.el += static_cast<double>(cf.elastic);
+            acc.dv += static_cast<double>(cf.dissipated_viscous);
+            acc.df += static_cast<double>(cf.dissipated_friction);
+          }
+        });
+    return sums;
+  }
+  G g_;
+  Law law_;
+};
+
+/// The structures of a simulation and what the step does with them.
+template <class S>
+class StructureStage {
+ public:
+  std::vector<Structure<S>> list;
+  double elastic = 0;  ///< elastic energy of the structure contacts, last step [J]
+
+  template <class G, class Law>
+  std::size_t add(const G& g, const Law& law, std::string name, const Vec3<S>& velocity) {
+    Structure<S> s{};
+    s.name = name.empty() ? "structure" + std::to_string(list.size()) : std::move(name);
+    s.model = std::make_shared<const StructureOf<S, G, Law>>(g, law);
+    s.velocity = velocity;
+    list.push_back(std::move(s));
+    return list.size() - 1;
+  }
+  void move(S dt) {
+    for (auto& s : list) s.displacement += s.velocity * dt;
+  }
+  /// Whether any structure's law has a dashpot (it then reads the predicted velocity).
+  [[nodiscard]] bool damped() const {
+    bool any = false;
+    for (const auto& s : list) any = any || s.model->damping_ratio() > 0;
+    return any;
+  }
+  /// Largest displacement of a structure since the last rebuild.
+  [[nodiscard]] S moved() const {
+    S ms = 0;
+    for (const auto& s : list) ms = std::max(ms, (s.displacement - s.displacement_at_build).norm());
+    return ms;
+  }
+  /// New candidates (spheres within their radius + skin of the body), histories carried over.
+  void rebuild(const ParticleStore<S>& p, S skin) {
+    for (auto& s : list) {
+      std::vector<index_t> cand;
+      const index_t n = p.size();
+      std::vector<std::uint8_t> near(static_cast<std::size_t>(n), 0);
+      s.model->mark_near(p, s.displacement, skin, near);
+      for (index_t i = 0; i < n; ++i)
+        if (near[static_cast<std::size_t>(i)]) cand.push_back(i);
+      Mat3X<S> h = Mat3X<S>::Zero(3, static_cast<Eigen::Index>(cand.size()));
+      std::size_t o = 0;
+      for (std::size_t q = 0; q < cand.size(); ++q) {
+        while (o < s.candidates.size() && s.candidates[o] < cand[q]) ++o;
+        if (o < s.candidates.size() && s.candidates[o] == cand[q])
+          h.col(static_cast<Eigen::Index>(q)) = s.history.col(static_cast<Eigen::Index>(o));
+      }
+      s.candidates = std::move(cand);
+      s.history = std::move(h);
+      s.buf_force.resize(3, static_cast<Eigen::Index>(s.candidates.size()));
+      s.buf_point.resize(3, static_cast<Eigen::Index>(s.candidates.size()));
+      s.displacement_at_build = s.displacement;
+    }
+  }
+  /// Every structure's contacts; its force and moment summed serially in candidate order.
+  template <bool Energy>
+  void compute(ParticleStore<S>& p, const Mat3X<S>& vpred, bool pred, S dt, EnergyLedger& ledger) {
+    double el = 0, dv = 0, df = 0;
+    for (auto& s : list) {
+      const auto nc = static_cast<index_t>(s.candidates.size());
+      const StageSums sums = s.model->contacts(p, s, vpred, pred, dt, Energy);
+      Vec3<S> F = Vec3<S>::Zero(), M = Vec3<S>::Zero();
+      const Vec3<S> ref = s.reference + s.displacement;
+      for (index_t q = 0; q < nc; ++q) {
+        if (s.buf_force.col(q).isZero(0)) continue;
+        F += s.buf_force.col(q);
+        M += Vec3<S>(s.buf_point.col(q) - ref).cross(Vec3<S>(s.buf_force.col(q)));
+      }
+      s.force = F;
+      s.moment = M;
+      s.contacts = static_cast<index_t>(sums.count);
+      el += sums.el, dv += sums.dv, df += sums.df;
+    }
+    if constexpr (Energy) {
+      elastic = el;
+      ledger.dissipated_viscous += dv;
+      ledger.dissipated_friction += df;
+    }
+  }
+};
+
+}  // namespace icedem::detail

@@ -1,0 +1,42 @@
+#pragma once
+// Run-time options of a simulation: the numerics (the policies carry the physics).
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "../core/error.hpp"
+
+namespace icedem {
+
+/// Run-time options of a simulation (policies carry the physics; these carry the numerics).
+struct SimulationOptions {
+  bool check_timestep = true;    ///< refuse a step above safety * dt_crit (explicit opt-out)
+  double timestep_safety = 1.0;  ///< fraction of the guard's limit a step may reach
+  int contact_coordination = 6;  ///< contacts per sphere the guard assumes for unbonded contact
+  double skin = -1;              ///< Verlet skin [m]; < 0: 0.2 r_max; 0: rebuild every step
+  bool track_energy = false;     ///< keep the energy ledger's running sums (costs a little)
+  bool check_finite = true;      ///< non-finite watchdog after every step
+  /// Write a checkpoint every this many steps (0: never) to checkpoint_path, atomically, after
+  /// the step has passed the watchdog: the file on disk is always the last good state.
+  std::int64_t checkpoint_every = 0;
+  std::string checkpoint_path;  ///< file the periodic checkpoint replaces
+  /// The scene's configuration as "key = value" lines (what built the state: sizes, packing,
+  /// materials, speeds, structures). A checkpoint carries it; restoring a checkpoint whose
+  /// configuration differs from this one is refused, naming the first key that differs. Empty:
+  /// no check (a program that builds the scene from code alone).
+  std::string configuration;
+  void validate() const {
+    require(checkpoint_every >= 0, "checkpoint_every", static_cast<double>(checkpoint_every),
+            ">= 0");
+    if (checkpoint_every > 0 && checkpoint_path.empty())
+      throw InputError("checkpoint_path is empty: a path is needed when checkpoint_every = " +
+                       std::to_string(checkpoint_every));
+    require(std::isfinite(timestep_safety) && timestep_safety > 0 && timestep_safety <= 1,
+            "timestep_safety", timestep_safety, "in (0, 1]");
+    require(contact_coordination >= 1 && contact_coordination <= 64, "contact_coordination",
+            contact_coordination, "in [1, 64]");
+    require(!std::isnan(skin) && std::isfinite(skin), "skin", skin, "finite");
+  }
+};
+
+}  // namespace icedem

@@ -1,0 +1,470 @@
+#pragma once
+// Simulation: policies composed into one explicit DEM step (DESIGN.md 2-3, docs/architecture.md).
+//
+// One step, in order (step() below reads as this list):
+//   1. integrate, first part   the integrator's kick and drift (velocity Verlet: half kick,
+//                              positions to t + dt); structures move
+//   2. topology / broadphase   the neighbour lists, rebuilt when a particle or structure has
+//                              moved half the Verlet skin            (detail/contact_stage.hpp)
+//   3. loads                   bond stage                            (detail/bond_stage.hpp)
+//                              contact stage (unbonded pairs)        (detail/contact_stage.hpp)
+//                              structure stage                       (detail/structure_stage.hpp)
+//                              body forces                           (detail/body_stage.hpp)
+//   4. breakage                the breaks the bond stage found, committed in bond order
+//   5. integrate, second part  the integrator's last kick
+//   6. watchdog, checkpoint    non-finite check (detail/watchdog.hpp); the periodic checkpoint
+//                              (sim/checkpoint.hpp)
+// The time-step guard (sim/timestep_guard.hpp) checks dt before the first step and whenever the
+// configuration changed; the energy ledger books the work of the boundaries around the loads.
+//
+// Determinism: every stage either owns what it writes (per-particle loops) or scatters pair
+// loads colour by colour (no two pairs of a colour share a particle). Each particle therefore
+// receives its contributions in an order fixed by the colourings, not by the threads: results
+// are bitwise identical for any thread count and from run to run.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "../bond/concept.hpp"
+#include "../bond/crack_log.hpp"
+#include "../bond/parallel_bond.hpp"
+#include "../broadphase/cell_list.hpp"
+#include "../broadphase/neighbor_list.hpp"
+#include "../contact/contact_law.hpp"
+#include "../contact/linear.hpp"
+#include "../core/error.hpp"
+#include "../core/fields.hpp"
+#include "../core/parallel.hpp"
+#include "../core/types.hpp"
+#include "../forces/body_forces.hpp"
+#include "../forces/damping.hpp"
+#include "../geometry/shape.hpp"
+#include "../geometry/structure.hpp"
+#include "../integrate/integrators.hpp"
+#include "../particles/packing.hpp"
+#include "../particles/particle_store.hpp"
+#include "checkpoint.hpp"
+#include "detail/body_stage.hpp"
+#include "detail/bond_stage.hpp"
+#include "detail/contact_stage.hpp"
+#include "detail/structure_stage.hpp"
+#include "detail/watchdog.hpp"
+#include "energy.hpp"
+#include "options.hpp"
+#include "timestep.hpp"
+#include "timestep_guard.hpp"
+
+namespace icedem {
+
+template <class S = double, class Contact = LinearContact<S>, class Bond = NoBonds,
+          class Broadphase = CellList, class Body = NoBodyForce<S>, class Damping = NoDamping,
+          class Integrator = VelocityVerlet>
+requires ContactLaw<Contact, S> && BondPolicy<Bond> && BroadphaseFor<Broadphase, S> &&
+    BodyForcePolicy<Body, S> && DampingPolicy<Damping, S> && IntegratorFor<Integrator, S>
+class Simulation {
+  static_assert(check_bond_model<Bond, S>());
+
+ public:
+  using scalar = S;
+  using contact_type = Contact;
+  using bond_type = Bond;
+  using structure_type = Structure<S>;
+  static constexpr bool bonded = Bond::has_bonds;
+  static constexpr bool contacts_on = !is_null_contact<Contact> && Broadphase::finds_pairs;
+
+  Simulation(ParticleStore<S> particles, Contact contact = {}, Bond bond = {},
+             Broadphase broadphase = {}, Body body = {}, Damping damping = {},
+             Integrator integrator = {}, SimulationOptions options = {})
+      : p_(std::move(particles)),
+        contact_(std::move(contact)),
+        bond_(std::move(bond)),
+        bp_(std::move(broadphase)),
+        body_(std::move(body)),
+        damping_(std::move(damping)),
+        integrator_(std::move(integrator)),
+        opt_(std::move(options)) {
+    opt_.validate();
+  }
+
+  // ---------------------------------------------------------------- access
+  [[nodiscard]] ParticleStore<S>& particles() noexcept { return p_; }
+  [[nodiscard]] const ParticleStore<S>& particles() const noexcept { return p_; }
+  [[nodiscard]] const auto& bonds() const noexcept { return bonds_.store; }
+  [[nodiscard]] auto& bonds() noexcept { return bonds_.store; }
+  /// Per-particle bond adjacency and the chunk colouring (rebuilt from the bond list).
+  [[nodiscard]] const detail::BondTopology& bond_topology() const noexcept requires bonded {
+    return bonds_.topo;
+  }
+  [[nodiscard]] const CrackLog& cracks() const noexcept { return cracks_; }
+  [[nodiscard]] const Contact& contact_law() const noexcept { return contact_; }
+  [[nodiscard]] const Bond& bond_model() const noexcept { return bond_; }
+  [[nodiscard]] const Body& body_forces() const noexcept { return body_; }
+  [[nodiscard]] Body& body_forces() noexcept { return body_; }
+  [[nodiscard]] const Damping& damping() const noexcept { return damping_; }
+  [[nodiscard]] SimulationOptions& options() noexcept { return opt_; }
+  [[nodiscard]] const SimulationOptions& options() const noexcept { return opt_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::int64_t steps() const noexcept { return step_; }
+  [[nodiscard]] std::int64_t rebuilds() const noexcept { return rebuilds_; }
+  [[nodiscard]] const NeighborList& neighbors() const noexcept { return contacts_.nl; }
+  [[nodiscard]] index_t active_contacts() const noexcept { return contacts_.active; }
+  [[nodiscard]] std::vector<structure_type>& structures() noexcept { return structures_.list; }
+  [[nodiscard]] const std::vector<structure_type>& structures() const noexcept {
+    return structures_.list;
+  }
+  [[nodiscard]] structure_type& structure(std::size_t k) { return structures_.list.at(k); }
+  [[nodiscard]] const structure_type& structure(std::size_t k) const {
+    return structures_.list.at(k);
+  }
+
+  /// Marks the configuration changed (particles added or moved by hand): the broadphase, the
+  /// bond adjacency and the time-step guard are redone before the next step.
+  void invalidate() { dirty_ = true, guard_dt_ = -1, initialized_ = false; }
+
+  // ---------------------------------------------------------------- bonds
+  /// Bonds particles i and j at their current distance (reference length L0).
+  /// Refuses self bonds, duplicates, indices out of range and pairs that do not touch within the
+  /// bond gap tolerance.
+  index_t add_bond(index_t i, index_t j) {
+    static_assert(bonded, "add_bond needs a bond model (e.g. ParallelBond)");
+    bonds_.add_unsorted(i, j, p_.size());
+    if (bonds_.finish(bond_, p_)) invalidate();
+    return bonds_.size() - 1;
+  }
+  /// Bonds many pairs at once (faster than add_bond for large sets: one sort, one check).
+  void add_bonds(const std::vector<std::pair<index_t, index_t>>& pairs) {
+    static_assert(bonded, "add_bonds needs a bond model (e.g. ParallelBond)");
+    bonds_.reserve(bonds_.store.a.size() + pairs.size());
+    for (const auto& [i, j] : pairs) bonds_.add_unsorted(i, j, p_.size());
+    if (bonds_.finish(bond_, p_)) invalidate();
+  }
+  /// Bonds every touching pair (centre distance <= (r_i + r_j)(1 + gap tolerance)).
+  index_t bond_touching() {
+    static_assert(bonded, "bond_touching needs a bond model (e.g. ParallelBond)");
+    auto pairs = pack::bonded_pairs(p_.x, p_.radius, bond_.creation().gap_tolerance);
+    add_bonds(pairs);
+    return static_cast<index_t>(pairs.size());
+  }
+  /// Intact bonds per particle (for output).
+  [[nodiscard]] std::vector<int> intact_bond_counts() const {
+    return bonds_.intact_counts(p_.size());
+  }
+
+  // ---------------------------------------------------------------- structures
+  /// Adds a rigid structure of any shape (geom::ShapeFor) with its own contact law (any
+  /// ContactLaw, independent of the sphere-sphere law); returns its index.
+  template <class Geometry, class Law>
+  std::size_t add_structure(const Geometry& g, const Law& law, std::string name = {},
+                            const Vec3<S>& velocity = Vec3<S>::Zero()) {
+    static_assert(geom::ShapeFor<Geometry, S>,
+                  "add_structure: the shape needs `geom::SurfacePoint<S> closest(const Vec3<S>&) "
+                  "const` and `void validate() const` (geometry/shape.hpp)");
+    static_assert(
+        ContactLaw<Law, S>,
+        "add_structure: the contact law must satisfy ContactLaw (contact/contact_law.hpp)");
+    g.validate();
+    for (int k = 0; k < 3; ++k)
+      require_finite("structure velocity", static_cast<double>(velocity[k]));
+    const std::size_t k = structures_.add(g, law, std::move(name), velocity);
+    invalidate();
+    return k;
+  }
+
+  // ---------------------------------------------------------------- time-step guard
+  /// The critical time step of the current configuration and the mode that limits it.
+  [[nodiscard]] TimestepLimit timestep_limit() {
+    prepare_topology();
+    const Contact* c = nullptr;
+    if constexpr (contacts_on) c = &contact_;
+    return detail::timestep_limit(p_, bond_, bonds_, c, structures_.list,
+                                  opt_.contact_coordination);
+  }
+  /// Throws SimulationError when dt exceeds safety * dt_crit (unless the check is off).
+  void check_timestep(S dt) {
+    require_positive("time step", static_cast<double>(dt));
+    if (!opt_.check_timestep) return;
+    if (guard_dt_ == static_cast<double>(dt)) return;
+    const TimestepLimit lim = timestep_limit();
+    const double allowed = opt_.timestep_safety * lim.dt_crit;
+    if (static_cast<double>(dt) > allowed) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "time step " << static_cast<double>(dt) << " s exceeds the stable limit " << lim.dt_crit
+         << " s";
+      if (opt_.timestep_safety != 1.0) os << " x safety " << opt_.timestep_safety;
+      os << " (limiting mode: " << lim.mode << ", particle id " << lim.particle
+         << "); reduce the step or set options().check_timestep = false to override";
+      throw SimulationError(os.str());
+    }
+    guard_dt_ = static_cast<double>(dt);
+  }
+
+  // ---------------------------------------------------------------- stepping
+  /// Advances one step of size dt [s]: the stages of the header comment, in order.
+  void step(S dt) {
+    check_timestep(dt);
+    if (!initialized_) initialize();
+    constexpr bool sync = Integrator::synchronous_velocity;
+    if constexpr (!sync) {
+      if (step_ == 0) {  // staggered schemes start with a half kick on the loads at x_0
+        const auto r0 = integrator_.start(p_, dt, damping_);
+        structures_.move(dt);
+        ledger_.dissipated_damping -= r0.damping_work;
+        if (opt_.track_energy) boundary_work(dt, 1.0);
+        end_of_step(dt);
+        return;
+      }
+    }
+    // work of the boundaries by the trapezoidal rule (old and new loads) for velocity Verlet;
+    // the leapfrog drift follows the new loads, so it takes them alone
+    if (opt_.track_energy && sync) boundary_work(dt, 0.5);
+    const auto r1 = integrator_.before_forces(p_, dt, damping_);  // 1. integrate, first part
+    if constexpr (sync) structures_.move(dt);
+    update_broadphase();  // 2. topology / broadphase
+    compute_loads(dt);    // 3. bond, contact, structure and body-force stages
+    if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
+    commit_breaks();                                             // 4. breakage
+    const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
+    if constexpr (!sync) structures_.move(dt);
+    ledger_.dissipated_damping -= r1.damping_work + r2.damping_work;
+    end_of_step(dt);  // 6. watchdog, checkpoint
+  }
+
+  /// Runs n steps, calling observe(*this) after each (return false from a bool observer to stop).
+  template <class F>
+  void run(std::int64_t n, S dt, F&& observe) {
+    for (std::int64_t k = 0; k < n; ++k) {
+      step(dt);
+      if constexpr (std::is_invocable_r_v<bool, F, Simulation&>) {
+        if (!observe(*this)) return;
+      } else {
+        observe(*this);
+      }
+    }
+  }
+  void run(std::int64_t n, S dt) {
+    for (std::int64_t k = 0; k < n; ++k) step(dt);
+  }
+
+  /// Loads of the current configuration without advancing (dt = 0: no incremental change).
+  /// True once initialize() ran (or a checkpoint restored an initialized state).
+  [[nodiscard]] bool initialized() const { return initialized_; }
+  void initialize() {
+    prepare_topology();
+    update_broadphase(true);
+    compute_loads(S(0));
+    initialized_ = true;
+  }
+
+  // ---------------------------------------------------------------- results
+  /// Energy ledger with the state functions evaluated now.
+  [[nodiscard]] EnergyLedger energy() const {
+    EnergyLedger e = ledger_;
+    double kt = 0, kr = 0, pot = 0;
+    for (index_t i = 0; i < p_.size(); ++i) {
+      kt += 0.5 * static_cast<double>(p_.mass[i] * p_.v.col(i).squaredNorm());
+      kr += 0.5 * static_cast<double>(p_.inertia(i) * p_.omega.col(i).squaredNorm());
+      pot += static_cast<double>(body_.potential(detail::body_state(p_, i)));
+    }
+    e.kinetic_translational = kt;
+    e.kinetic_rotational = kr;
+    e.potential = pot;
+    e.contact_elastic = contacts_.elastic + structures_.elastic;
+    if constexpr (bonded) e.bond_elastic = bonds_.energy(bond_);
+    return e;
+  }
+
+  /// FNV-1a hash of the dynamic state: the state fields of the particle store (positions,
+  /// velocities, spins) and of the bond store (loads and intact flags), in field-list order.
+  [[nodiscard]] std::uint64_t state_hash() const {
+    const std::uint64_t h = field::hash(p_, 1469598103934665603ull);
+    if constexpr (bonded) return field::hash(bonds_.store, h);
+    return h;
+  }
+
+  // ---------------------------------------------------------------- checkpoint and restart
+  /// The complete state between two steps as checkpoint bytes (format: docs/checkpoint.md):
+  /// time and step count, every particle and bond field, the neighbour list with the tangential
+  /// history of every contact and the positions it was built at, the structures' motion,
+  /// candidates and histories, the crack log and the energy ledger's running sums. The
+  /// configuration (policies, their parameters, the structures' shapes and laws, the options)
+  /// is code, not data: the restart builds the same Simulation and then loads the state into
+  /// it; options().configuration, when set, is stored and must match on restart.
+  [[nodiscard]] std::string checkpoint_bytes() const { return detail::CheckpointIO::write(*this); }
+  /// Writes checkpoint_bytes() to path atomically (a temporary file renamed over the target:
+  /// the previous checkpoint survives until the new one is complete).
+  void save_checkpoint(const std::filesystem::path& path) const {
+    io::write_atomic(path, checkpoint_bytes());
+  }
+  /// Replaces the state with a checkpoint's (see checkpoint_bytes). The run then continues
+  /// bitwise identically to one that never stopped. The file is read, checked (lengths,
+  /// checksums, every index and count against the state it describes) and only then applied:
+  /// on any FormatError the simulation is left unchanged.
+  void load_checkpoint(const std::filesystem::path& path) {
+    restore_checkpoint(io::ckpt::read_file(path), path.string());
+  }
+  /// load_checkpoint from bytes in memory; `source` names them in error messages.
+  void restore_checkpoint(std::string bytes, const std::string& source = "<memory>") {
+    detail::CheckpointIO::read(*this, std::move(bytes), source);
+  }
+
+ private:
+  friend struct detail::CheckpointIO;
+  static constexpr const char* integrator_name() { return Integrator::name; }
+
+  // ---------------------------------------------------------------- the stages
+  /// Bond adjacency, colouring and strength scatter; the skin.
+  void prepare_topology() {
+    if (!dirty_) return;
+    dirty_ = false;
+    if constexpr (bonded) bonds_.prepare_topology(bond_, p_.size());
+    skin_ = skin_for(p_.radius);
+  }
+  [[nodiscard]] S skin_for(const ArrayX<S>& radius) const {
+    return opt_.skin >= 0 ? static_cast<S>(opt_.skin)
+                          : (radius.size() > 0 ? S(0.2) * radius.maxCoeff() : S(0));
+  }
+
+  /// Topology / broadphase: rebuild the neighbour lists and structure candidates when a
+  /// particle plus a structure have moved more than half the Verlet skin since the last build.
+  void update_broadphase(bool force = false) {
+    prepare_topology();
+    if constexpr (!contacts_on) {
+      if (structures_.list.empty()) return;
+    }
+    bool need = force || need_rebuild_ || skin_ == S(0) || x_build_.cols() != p_.x.cols();
+    if (!need) {
+      const index_t n = p_.size();
+      const S mx2 = parallel_max(
+          n >= parallel_threshold, 0, n, S(0), [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
+            return S((p_.x.col(static_cast<index_t>(i)) - x_build_.col(static_cast<index_t>(i)))
+                         .squaredNorm());
+          });
+      need = std::sqrt(mx2) + structures_.moved() > S(0.5) * skin_;
+    }
+    if (need) rebuild();
+  }
+  void rebuild() {
+    ++rebuilds_;
+    need_rebuild_ = false;
+    x_build_ = p_.x;
+    contacts_.broken.clear();
+    if constexpr (contacts_on)
+      contacts_.rebuild(bp_, p_, skin_, [&](index_t i, index_t j) { return skip_bonded(i, j); });
+    structures_.rebuild(p_, skin_);
+  }
+  /// An intact bond joins i and j and no contact acts beside it.
+  [[nodiscard]] bool skip_bonded(index_t i, index_t j) const {
+    if constexpr (bonded) return !bond_.keep_compression_contact() && bonds_.intact_between(i, j);
+    return false;
+  }
+
+  /// The loads of the step: bond, contact, structure and body-force stages.
+  void compute_loads(S dt) {
+    // Dashpots read the approach speed at the end of the step, predicted from the half-step
+    // velocity with last step's acceleration (v + dt/2 f_old / m): this keeps velocity Verlet
+    // and leapfrog second order for viscous contacts (the half-step velocity alone lags by
+    // dt / 2 and costs 2-3 % of restitution at t_c / 50). Displacement increments still use the
+    // half-step velocity, which is exact for them.
+    const bool pred = predict_velocity();
+    if (pred) {
+      vpred_.resize(3, p_.x.cols());
+      const index_t n = p_.size();
+      parallel_for(n >= parallel_threshold, 0, n, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+        const auto i = static_cast<index_t>(ii);
+        vpred_.col(i) = p_.v.col(i) + (S(0.5) * dt * p_.inv_mass[i]) * p_.f.col(i);
+      });
+    }
+    p_.f.setZero();
+    p_.torque.setZero();
+    if constexpr (bonded) bonds_.compute(bond_, p_, dt);
+    if (opt_.check_finite) watchdog("bonds", true);
+    if constexpr (contacts_on) {
+      const bool compress_only = bonded && keep_compression();
+      auto joined = [&](index_t i, index_t j) { return bonds_.intact_between(i, j); };
+      if (opt_.track_energy)
+        contacts_.template compute<true>(contact_, p_, vpred_, dt, pred, compress_only, joined,
+                                         ledger_);
+      else
+        contacts_.template compute<false>(contact_, p_, vpred_, dt, pred, compress_only, joined,
+                                          ledger_);
+    }
+    if (opt_.track_energy)
+      structures_.template compute<true>(p_, vpred_, pred, dt, ledger_);
+    else
+      structures_.template compute<false>(p_, vpred_, pred, dt, ledger_);
+    if constexpr (!is_null_body_force<Body>) detail::body_stage(body_, p_);
+    if (opt_.check_finite) watchdog("contacts, structures and body forces", true);
+  }
+  /// Whether any dashpot needs the predicted end-of-step velocity.
+  [[nodiscard]] bool predict_velocity() const {
+    bool any = false;
+    if constexpr (contacts_on) any = contact_.damping_ratio() > S(0);
+    return any || structures_.damped();
+  }
+  [[nodiscard]] bool keep_compression() const {
+    if constexpr (bonded) return bond_.keep_compression_contact();
+    return false;
+  }
+
+  /// Breakage: the breaks the bond stage found, in bond order; each pair becomes a contact.
+  void commit_breaks() {
+    if constexpr (bonded)
+      bonds_.commit_breaks(bond_, p_, time_, step_, cracks_, ledger_, [&](index_t a, index_t b) {
+        if constexpr (contacts_on) contacts_.broke(a, b);
+        (void)a, (void)b;
+      });
+  }
+
+  void boundary_work(S dt, double w) {
+    detail::accumulate_boundary_work(body_, p_, structures_.list, dt, w, ledger_);
+  }
+
+  /// Time, then the watchdog, then the periodic checkpoint (only a state that passed the
+  /// watchdog is saved).
+  void end_of_step(S dt) {
+    time_ += static_cast<double>(dt);
+    ++step_;
+    if (opt_.check_finite) watchdog("integration");
+    if (opt_.checkpoint_every > 0 && step_ % opt_.checkpoint_every == 0) {
+      save_checkpoint(opt_.checkpoint_path);
+      last_checkpoint_step_ = step_;
+    }
+  }
+  void watchdog(const char* stage, bool loads = false) const {
+    const detail::WatchdogContext c{step_, time_, last_checkpoint_step_, &opt_.checkpoint_path};
+    detail::watchdog(p_, stage, loads, c, [&](index_t i) -> index_t {
+      if constexpr (bonded) return bonds_.first_nonfinite(bond_, i);
+      (void)i;
+      return -1;
+    });
+  }
+
+  // ---------------------------------------------------------------- data
+  ParticleStore<S> p_;
+  [[no_unique_address]] Contact contact_;
+  [[no_unique_address]] Bond bond_;
+  [[no_unique_address]] Broadphase bp_;
+  [[no_unique_address]] Body body_;
+  [[no_unique_address]] Damping damping_;
+  [[no_unique_address]] Integrator integrator_;
+  SimulationOptions opt_;
+  [[no_unique_address]] detail::BondStage<S, Bond> bonds_;
+  detail::ContactStage<S> contacts_;
+  detail::StructureStage<S> structures_;
+  CrackLog cracks_;
+  EnergyLedger ledger_;
+  Mat3X<S> x_build_, vpred_;  ///< positions at the last rebuild; predicted end-of-step velocity
+  S skin_ = 0;
+  double time_ = 0, guard_dt_ = -1;
+  std::int64_t step_ = 0, rebuilds_ = 0, last_checkpoint_step_ = -1;
+  bool dirty_ = true, need_rebuild_ = true, initialized_ = false;
+};
+
+}  // namespace icedem
