@@ -36,6 +36,13 @@ option(ICEDEM_BUILD_BENCH "Build the icedem micro-benchmarks (needs google bench
        ${_icedem_bench_default})
 option(ICEDEM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in icedem's own targets" OFF)
 option(ICEDEM_SANITIZE "Build icedem's own targets with ASan + UBSan" OFF)
+option(ICEDEM_HEADER_CHECK "Compile every public header on its own (a test of self-containment)"
+       ON)
+option(ICEDEM_SHARED_INSTANCES
+       "Compile the simulation configurations the in-tree programs share once (icedem_instances)"
+       ON)
+option(ICEDEM_TEST_PCH "Precompile Catch2, Eigen and the library headers for the test executables"
+       ON)
 option(ICEDEM_INSTALL "Generate install rules for icedem" ${ICEDEM_IS_TOP_LEVEL})
 set(ICEDEM_INSTALL_CMAKEDIR "lib/cmake/icedem" CACHE STRING
     "Install directory (relative to the prefix) for icedemConfig.cmake")
@@ -104,6 +111,22 @@ if(ICEDEM_INSTALL)
   if(EXISTS "${PROJECT_SOURCE_DIR}/LICENSE")
     install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/icedem)
   endif()
+endif()
+
+# ---------------------------------------------------------------------------
+# The in-tree programs, tests and benchmarks run a few simulation configurations many times
+# over: each is compiled once here (explicit instantiations) and declared extern in every other
+# translation unit that links icedem_instances. Not installed: a user's build instantiates
+# what it uses, header-only.
+# ---------------------------------------------------------------------------
+if(ICEDEM_SHARED_INSTANCES AND (ICEDEM_BUILD_TESTS OR ICEDEM_BUILD_EXAMPLES OR ICEDEM_BUILD_BENCH))
+  file(GLOB _icedem_instance_sources CONFIGURE_DEPENDS
+       "${PROJECT_SOURCE_DIR}/examples/common/instances/instances_*.cpp")
+  add_library(icedem_instances STATIC ${_icedem_instance_sources})
+  target_link_libraries(icedem_instances PUBLIC icedem::icedem)
+  target_compile_definitions(icedem_instances PUBLIC
+    ICEDEM_EXTERN_INSTANCES_HEADER="${PROJECT_SOURCE_DIR}/examples/common/instances/instances.hpp")
+  icedem_target_warnings(icedem_instances)
 endif()
 
 # ---------------------------------------------------------------------------

@@ -76,13 +76,24 @@ foreach(category IN ITEMS unit property regression)
   set(tgt icedem_${category}_tests)
   add_executable(${tgt} ${_sources})
   target_link_libraries(${tgt} PRIVATE icedem::icedem icedem_catch_main)
+  if(TARGET icedem_instances)
+    target_link_libraries(${tgt} PRIVATE icedem_instances)
+  endif()
   target_compile_definitions(${tgt} PRIVATE
     ICEDEM_TEST_DATA_DIR="${ICEDEM_TEST_DATA_DIR}"
+    ICEDEM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    $<$<BOOL:${ICEDEM_SANITIZE}>:ICEDEM_SANITIZED>
     ICEDEM_TEST_OUTPUT_DIR="${ICEDEM_TEST_OUTPUT_DIR}"
     ICEDEM_PYTHON="${_icedem_python}"
     ICEDEM_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
     ICEDEM_HAVE_EXAMPLES=$<BOOL:${ICEDEM_BUILD_EXAMPLES}>)
   icedem_target_warnings(${tgt})
+  # Catch2's single header, Eigen and the library parse in ~8 s per test file: precompiled
+  # once per test executable (docs/architecture.md, build times)
+  if(ICEDEM_TEST_PCH)
+    target_precompile_headers(${tgt} PRIVATE <catch2/catch.hpp> <icedem/icedem.hpp>
+                              <filesystem> <fstream> <sstream> <string> <vector>)
+  endif()
   icedem_discover_tests(${tgt} ${category})
 endforeach()
 
@@ -94,7 +105,18 @@ set(_icedem_include_root "${PROJECT_SOURCE_DIR}/include")
 file(GLOB_RECURSE _icedem_headers CONFIGURE_DEPENDS
      RELATIVE "${_icedem_include_root}"
      "${_icedem_include_root}/icedem/*.hpp")
-if(_icedem_headers)
+list(FILTER _icedem_headers INCLUDE REGEX "^icedem/[^/]+/")
+# the top-level headers are forwarders (one-line includes of the folders' headers, kept for
+# code written against the first version) and the umbrella: one file includes them all
+file(GLOB _icedem_forwarders CONFIGURE_DEPENDS RELATIVE "${_icedem_include_root}"
+     "${_icedem_include_root}/icedem/*.hpp")
+set(_fwd "")
+foreach(hdr IN LISTS _icedem_forwarders)
+  string(APPEND _fwd "#include <${hdr}>\n")
+endforeach()
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/header_compile/icedem_forwarders.cpp"
+     CONTENT "${_fwd}" @ONLY)
+if(_icedem_headers AND ICEDEM_HEADER_CHECK)
   set(_hdr_dir "${CMAKE_CURRENT_BINARY_DIR}/header_compile")
   set(_hdr_sources)
   foreach(hdr IN LISTS _icedem_headers)
@@ -104,6 +126,7 @@ if(_icedem_headers)
     file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${hdr}>\n" @ONLY)
     list(APPEND _hdr_sources "${_src}")
   endforeach()
+  list(APPEND _hdr_sources "${CMAKE_CURRENT_BINARY_DIR}/header_compile/icedem_forwarders.cpp")
   add_library(icedem_header_compile OBJECT ${_hdr_sources})
   target_link_libraries(icedem_header_compile PRIVATE icedem::icedem)
   icedem_target_warnings(icedem_header_compile)
@@ -138,6 +161,7 @@ add_test(NAME package.find_package_consumer
          COMMAND "${CMAKE_COMMAND}"
            -D "ICEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
            -D "CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer"
+           -D "EXAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cone_ice"
            -D "WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test"
            -D "GENERATOR=${CMAKE_GENERATOR}"
            -D "CXX_COMPILER=${CMAKE_CXX_COMPILER}"

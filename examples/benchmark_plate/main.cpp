@@ -50,20 +50,24 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
               const std::filesystem::path& out) {
   icedem::cli::Stopwatch setup_clock;
   auto sim = icedem::plate::make_standard<S>(spec);
-  // --restart: the run continues from the checkpoint's step up to --steps in all
-  const long long start = icedem::cli::apply_checkpointing(o, sim, out);
+  // --restart: the run continues from the checkpoint's step up to --steps in all (the plate's
+  // size and scalar must be the checkpoint's; --steps and --threads may change)
+  const long long start =
+      icedem::cli::apply_checkpointing(o, sim, out, icedem::cli::configuration(o, {"steps"}));
   sim.check_timestep(static_cast<S>(spec.dt));  // SimulationError (exit 1) above the limit
-  sim.initialize();
+  if (!sim.initialized()) sim.initialize();     // (a restored state is: a rebuild would change it)
   const double setup_s = setup_clock.seconds();
   const double rss_setup = current_rss_mib();
   const auto n = sim.particles().size();
   const auto bonds = sim.bonds().size();
   if (!quiet)
-    std::cerr << "benchmark_plate: " << n << " particles, " << bonds << " bonds, " << steps
-              << " steps of " << spec.dt << " s, " << icedem::max_threads() << " threads, "
-              << (sizeof(S) == 4 ? "float" : "double") << " (set-up " << setup_s << " s)\n";
+    icedem::cli::info() << "benchmark_plate: " << n << " particles, " << bonds << " bonds, "
+                        << steps << " steps of " << spec.dt << " s, " << icedem::max_threads()
+                        << " threads, " << (sizeof(S) == 4 ? "float" : "double") << " (set-up "
+                        << setup_s << " s)\n";
 
   const long long every = steps >= 10 ? steps / 10 : 1;
+  icedem::cli::start_log();
   icedem::cli::Stopwatch clock;
   for (long long k = start; k < steps; ++k) {
     sim.step(static_cast<S>(spec.dt));
@@ -98,7 +102,6 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
   j.set("rss_after_setup_mib", rss_setup);
   j.set("rss_end_mib", current_rss_mib());
   j.set("peak_rss_mib", peak_rss_mib());
-  std::filesystem::create_directories(out);
   icedem::cli::finish(j, out);
   return 0;
 }
@@ -107,11 +110,12 @@ int run(int argc, char** argv) {
   Options o(
       "benchmark_plate",
       "the standard bonded plate (shared/reference/benchmark_plate.md): cost per particle-step");
-  o.add("nx", "100", "spheres along x (>= 2; layer 0 fixed, layer nx-1 holds the indenter strip)");
-  o.add("ny", "100", "spheres along y (>= 1)");
-  o.add("nz", "1", "spheres along z (>= 1); 10 for the large plate");
-  o.add("steps", "2000", "time steps of 1e-5 s (>= 1)");
-  o.add("threads", "0", "OpenMP threads; 0: OpenMP's default");
+  o.add("nx", "100", "spheres along x (layer 0 fixed, layer nx-1 holds the indenter strip)",
+        icedem::cli::within(2, 1e5));
+  o.add("ny", "100", "spheres along y", icedem::cli::within(1, 1e5));
+  o.add("nz", "1", "spheres along z; 10 for the large plate", icedem::cli::within(1, 1e5));
+  o.add("steps", "2000", "time steps of 1e-5 s", icedem::cli::within(1, 1e9));
+  o.add("threads", "0", "OpenMP threads; 0: OpenMP's default", icedem::cli::within(0, 1024));
   o.add("out", "out/benchmark_plate", "output directory (summary.json)");
   icedem::cli::add_scalar_option(o);
   o.flag("quiet", "no progress on stderr");
@@ -125,9 +129,11 @@ int run(int argc, char** argv) {
   const long long steps = o.integer("steps", 1, 1000000000);
   const int threads = static_cast<int>(o.integer("threads", 0, 4096));
   const bool quiet = o.flag_value("quiet");
-  const std::filesystem::path out = o.str("out");
-  if (out.empty()) throw icedem::cli::UsageError("--out: must not be empty");
-  spec.validate();  // particle-count cap: InputError, exit status 2
+  icedem::cli::check_particles(
+      static_cast<double>(spec.nx) * static_cast<double>(spec.ny) * static_cast<double>(spec.nz),
+      "--nx = " + o.str("nx") + ", --ny = " + o.str("ny") + ", --nz = " + o.str("nz"));
+  spec.validate();
+  const std::filesystem::path out = icedem::cli::prepare_out(o);
   if (threads > 0) icedem::set_threads(threads);
 
   return icedem::cli::with_scalar(

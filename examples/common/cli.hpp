@@ -4,20 +4,29 @@
 // Options: --name=value or --name value, SI units; --help prints every option with its default
 // and meaning. Unknown options, malformed numbers and non-physical values end the program with
 // exit status 2 and one line on stderr naming the option.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <icedem/core/error.hpp>
 #include <icedem/io/atomic_file.hpp>
+#include <icedem/particles/packing.hpp>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -27,11 +36,27 @@ namespace icedem::cli {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+/// Thrown when a result the program would report is not a finite number (exit status 1): a
+/// NaN or Inf never reaches a summary as a value.
+struct ResultError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// A flat JSON object of numbers, strings and booleans (parameter files, summaries).
 class Json {
  public:
-  void set(const std::string& k, double v) { put(k, num(v)); }
+  /// A number; a NaN or Inf is a ResultError naming the key (set_na() for "not applicable").
+  void set(const std::string& k, double v) {
+    if (!std::isfinite(v))
+      throw ResultError("result '" + k + "' is not a finite number (" + std::to_string(v) + ")");
+    put(k, num(v));
+  }
+  /// A value that does not apply to this run (written as null), e.g. a shadow factor without
+  /// an isolated reference run.
+  void set_na(const std::string& k) { put(k, "null"); }
+  /// v where it is defined, null where the quantity does not apply (NaN by construction: a
+  /// ratio to a reference that was not run, a fit with too few samples).
+  void set_or_na(const std::string& k, double v) { std::isfinite(v) ? set(k, v) : set_na(k); }
   void set(const std::string& k, long long v) { put(k, std::to_string(v)); }
   void set(const std::string& k, int v) { put(k, std::to_string(v)); }
   void set(const std::string& k, std::size_t v) { put(k, std::to_string(v)); }
@@ -95,7 +120,12 @@ class Json {
     if (i >= text.size() || text[i] != '{') fail("expected '{'");
     ++i;
     ws();
-    if (i < text.size() && text[i] == '}') return out;
+    if (i < text.size() && text[i] == '}') {
+      ++i;
+      ws();
+      if (i < text.size()) fail("text after the closing '}'");
+      return out;
+    }
     for (;;) {
       ws();
       const std::string k = str();
@@ -127,6 +157,7 @@ class Json {
           ++i;
         v = text.substr(b, i - b);
       }
+      if (out.count(k)) fail("key '" + k + "' given twice");
       out[k] = v;
       ws();
       if (i < text.size() && text[i] == ',') {
@@ -136,6 +167,9 @@ class Json {
       if (i < text.size() && text[i] == '}') break;
       fail("expected ',' or '}'");
     }
+    ++i;
+    ws();
+    if (i < text.size()) fail("text after the closing '}'");
     return out;
   }
 
@@ -152,20 +186,45 @@ class Json {
   std::vector<std::string> keys_, vals_;
 };
 
-/// Declarative options: declare each with a default and a help line, then parse().
+/// The values a numeric option accepts: [lo, hi], either end open. Every number read from the
+/// option is checked against it (num(), positive(), ...), and --help shows it.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  [[nodiscard]] bool set() const { return std::isfinite(lo) || std::isfinite(hi); }
+  [[nodiscard]] bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  [[nodiscard]] std::string str() const {
+    std::ostringstream o;
+    o << (lo_open ? '(' : '[') << lo << ", " << hi << (hi_open ? ')' : ']');
+    return o.str();
+  }
+};
+/// (lo, hi]: a positive quantity with an upper bound.
+inline Range positive_up_to(double hi) { return {0, hi, true, false}; }
+/// [lo, hi].
+inline Range within(double lo, double hi) { return {lo, hi, false, false}; }
+
+/// Declarative options: declare each with a default, a help line and (numbers) the range of
+/// values it accepts, then parse().
 class Options {
  public:
   Options(std::string program, std::string about)
       : prog_(std::move(program)), about_(std::move(about)) {}
 
-  /// Declares an option; declaring it again replaces its default and help (a program may
-  /// re-default a common option).
-  void add(const std::string& name, const std::string& def, const std::string& help) {
+  /// Declares an option; declaring it again replaces its default, help and range (a program
+  /// may re-default a common option).
+  void add(const std::string& name, const std::string& def, const std::string& help,
+           Range range = {}) {
     if (opts_.find(name) == opts_.end()) order_.push_back(name);
-    opts_[name] = Opt{def, help, false, {}, false};
+    opts_[name] = Opt{def, help, false, {}, false, range};
   }
   void flag(const std::string& name, const std::string& help) { add(name, "false", help); }
   [[nodiscard]] const std::string& program() const { return prog_; }
+  /// Every declared option, in declaration order.
+  [[nodiscard]] const std::vector<std::string>& names() const { return order_; }
 
   /// Parses argv. Returns false when --help was printed (the caller exits 0).
   bool parse(int argc, char** argv) {
@@ -188,7 +247,9 @@ class Options {
           // a flag: --quiet alone means true; an explicit value may follow only with '='
           value = "true";
         } else {
-          if (k + 1 >= argc) throw UsageError("option --" + name + " needs a value");
+          // "--a --b": --a has no value (a value that starts with -- is given as --a=--v)
+          if (k + 1 >= argc || std::string_view(argv[k + 1]).rfind("--", 0) == 0)
+            throw UsageError("option --" + name + " needs a value");
           value = argv[++k];
         }
       }
@@ -237,6 +298,9 @@ class Options {
     if (used == 0 || used != v.size())
       throw UsageError("--" + name + " = '" + v + "': not a number");
     if (!std::isfinite(x)) throw UsageError("--" + name + " = " + v + ": must be finite");
+    const Range& r = get(name).range;
+    if (r.set() && !r.contains(x))
+      throw UsageError("--" + name + " = " + v + ": must be in " + r.str());
     return x;
   }
   [[nodiscard]] double positive(const std::string& name) const {
@@ -272,6 +336,9 @@ class Options {
     }
     if (used == 0 || used != v.size())
       throw UsageError("--" + name + " = '" + v + "': not an integer");
+    const Range& r = get(name).range;
+    if (r.set() && !r.contains(static_cast<double>(x)))
+      throw UsageError("--" + name + " = " + v + ": must be in " + r.str());
     if (x < lo || x > hi)
       throw UsageError("--" + name + " = " + v + ": must be in [" + std::to_string(lo) + ", " +
                        std::to_string(hi) + "]");
@@ -291,7 +358,9 @@ class Options {
         os << std::string(34 - left.size(), ' ');
       else
         os << "\n" << std::string(34, ' ');
-      os << o.help << "\n";
+      os << o.help;
+      if (o.range.set()) os << " {" << o.range.str() << "}";
+      os << "\n";
     }
     os << "  --help                          this text\n";
   }
@@ -302,6 +371,7 @@ class Options {
     bool set = false;
     std::string value;
     bool from_file = false;
+    Range range;
   };
   [[nodiscard]] const Opt& get(const std::string& name) const {
     auto it = opts_.find(name);
@@ -313,28 +383,63 @@ class Options {
   std::map<std::string, Opt> opts_;
 };
 
+/// Inputs that ISO 19906's formulas refuse (an InputError whose message starts with the symbol
+/// of the input: "mu (...", "H_B/...") as bad input naming the options that gave that input:
+/// `fields` maps a message prefix to the options; `what` names the inputs when none matches.
+struct SymbolOptions {
+  const char* prefix;
+  std::vector<const char*> options;
+};
+inline UsageError iso_refusal(const Options& o, const std::string& m,
+                              const std::vector<SymbolOptions>& fields, const std::string& what) {
+  std::string named;
+  for (const auto& f : fields)
+    if (m.rfind(f.prefix, 0) == 0) {
+      for (const char* k : f.options)
+        named += (named.empty() ? "--" : ", --") + std::string(k) + " = " + o.str(k);
+      break;
+    }
+  return UsageError((named.empty() ? what : named) + ": ISO 19906 cannot take it: " + m);
+}
+
+/// --packing as a lattice (bad names refused naming the option).
+inline pack::Lattice lattice_option(const Options& o) {
+  try {
+    return pack::parse_lattice(o.str("packing"));
+  } catch (const InputError&) {
+    throw UsageError("--packing = " + o.str("packing") + ": must be sc, fcc or hcp");
+  }
+}
+
 /// Declares the options every example shares (issue: common command line).
 inline void add_common(Options& o, const std::string& out_default) {
-  o.add("particle-diameter", "0.05", "particle diameter d [m]");
+  o.add("particle-diameter", "0.05", "particle diameter d [m]", positive_up_to(10));
   o.add("packing", "sc", "lattice: sc, fcc or hcp");
-  o.add("jitter", "0", "random offset of each centre, fraction of d, in [0, 0.2]");
-  o.add("radius-scatter", "0",
-        "radii shrink by a random fraction in [0, value), value in [0, 0.5)");
-  o.add("density", "920", "ice density [kg/m^3]");
-  o.add("bond-modulus", "1e9", "bond modulus E_b [Pa] (k_n = E_b / (R_a + R_b))");
-  o.add("stiffness-ratio", "2.5", "kappa = k_n / k_s [-]");
-  o.add("bond-radius", "1", "bond radius multiplier lambda [-]");
-  o.add("bond-tensile-strength", "0.6e6", "normal bond strength sigma_b^n [Pa]");
-  o.add("bond-shear-strength", "0.6e6", "shear bond strength (cohesion) sigma_b^s [Pa]");
-  o.add("bond-friction", "0.3", "Mohr-Coulomb bond friction mu_b [-]");
-  o.add("strength-cov", "0", "per-bond strength scatter, coefficient of variation (normal) [-]");
-  o.add("friction", "0.3", "particle-particle friction coefficient [-]");
-  o.add("restitution", "0.5", "particle-particle restitution coefficient in (0, 1]");
-  o.add("timestep", "0", "time step [s]; 0: 0.2 of the guard's critical step");
+  o.add("jitter", "0",
+        "random offset of each centre per axis, fraction of d (<= 0.025: two neighbours never "
+        "overlap by more than the 5 % a bond accepts)",
+        within(0, 0.025));
+  o.add("radius-scatter", "0", "radii shrink by a random fraction in [0, value)",
+        {0, 0.5, false, true});
+  o.add("density", "920", "ice density [kg/m^3]", within(10, 1e5));
+  o.add("bond-modulus", "1e9", "bond modulus E_b [Pa] (k_n = E_b / (R_a + R_b))",
+        within(1e6, 1e13));
+  o.add("stiffness-ratio", "2.5", "kappa = k_n / k_s [-]", within(0.1, 100));
+  o.add("bond-radius", "1", "bond radius multiplier lambda [-]", positive_up_to(2));
+  o.add("bond-tensile-strength", "0.6e6", "normal bond strength sigma_b^n [Pa]",
+        positive_up_to(1e10));
+  o.add("bond-shear-strength", "0.6e6", "shear bond strength (cohesion) sigma_b^s [Pa]",
+        positive_up_to(1e10));
+  o.add("bond-friction", "0.3", "Mohr-Coulomb bond friction mu_b [-]", within(0, 10));
+  o.add("strength-cov", "0", "per-bond strength scatter, coefficient of variation (normal) [-]",
+        {0, 0.5, false, true});
+  o.add("friction", "0.3", "particle-particle friction coefficient [-]", within(0, 10));
+  o.add("restitution", "0.5", "particle-particle restitution coefficient", positive_up_to(1));
+  o.add("timestep", "0", "time step [s]; 0: 0.2 of the guard's critical step", within(0, 1));
   o.add("seed", "1", "random seed (packing irregularity, strength scatter)");
-  o.add("threads", "0", "OpenMP threads; 0: OpenMP's default");
+  o.add("threads", "0", "OpenMP threads; 0: OpenMP's default", within(0, 1024));
   o.add("out", out_default, "output directory");
-  o.add("vtk-every", "0", "write a VTK frame every N steps (0: none)");
+  o.add("vtk-every", "0", "write a VTK frame every N steps (0: none)", within(0, 1e12));
   o.add("params", "", "parameter file (JSON) from the calibration; options given here win");
   o.flag("quiet", "no progress on stderr");
 }
@@ -355,6 +460,56 @@ int with_scalar(const Options& o, F&& run) {
   return run.template operator()<double>();
 }
 
+/// The most particles a program here builds, and about how much memory each takes (particle
+/// store, bonds, neighbour list: docs/performance.md), and the most steps it runs.
+inline constexpr double max_particles = 2e7;
+inline constexpr double bytes_per_particle = 1.5e3;
+inline constexpr double max_steps = 1e9;
+
+/// A scene of about n particles is refused, before it is built, when it exceeds max_particles;
+/// `what` names the options that set its size.
+inline void check_particles(double n, const std::string& what) {
+  if (n <= max_particles) return;
+  std::ostringstream os;
+  os.precision(3);
+  os << what << ": about " << n << " particles (" << n * bytes_per_particle / 1073741824.0
+     << " GiB at " << bytes_per_particle << " B each), above the " << max_particles
+     << " a program here builds";
+  throw UsageError(os.str());
+}
+
+/// The output directory of --out, ready before anything is built: created if missing, refused
+/// (naming --out) when it is empty, a file, or not writable; temporaries that an interrupted
+/// atomic write left behind (name.tmp<digits>) are removed.
+inline std::filesystem::path prepare_out(const Options& o, const std::string& name = "out") {
+  namespace fs = std::filesystem;
+  const fs::path out = o.str(name);
+  if (out.empty()) throw UsageError("--" + name + ": must not be empty");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw UsageError("--" + name + " = " + out.string() + ": exists and is not a directory");
+  fs::create_directories(out, ec);
+  if (ec)
+    throw UsageError("--" + name + " = " + out.string() + ": cannot create it (" + ec.message() +
+                     ")");
+  const fs::path probe = out / ".icedem_write_test";
+  {
+    std::ofstream t(probe);
+    if (!t)
+      throw UsageError("--" + name + " = " + out.string() + ": cannot write into it (" +
+                       std::strerror(errno) + ")");
+  }
+  fs::remove(probe, ec);
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    const std::string f = e.path().filename().string();
+    const auto t = f.rfind(".tmp");
+    if (t == std::string::npos || t + 4 >= f.size()) continue;
+    if (f.find_first_not_of("0123456789", t + 4) != std::string::npos) continue;
+    fs::remove(e.path(), ec);
+  }
+  return out;
+}
+
 /// Writes summary.json atomically and prints the same object as the last stdout line.
 inline void finish(const Json& j, const std::filesystem::path& out_dir) {
   io::write_atomic(out_dir / "summary.json", j.str() + "\n");
@@ -369,33 +524,92 @@ struct Stopwatch {
   }
 };
 
+/// What a program says before its run starts (the scene it built, notes on its parameters) is
+/// held back until start_log(): a run refused for bad input, which may be found only once the
+/// scene is built (a time step above the limit, a checkpoint that does not fit), prints its one
+/// error line and nothing else. The programs call start_log() as the first step is taken;
+/// guarded_main lets held lines out when the program ends normally or fails at run time.
+struct HeldLog {
+  std::ostringstream held;
+  bool open = false;
+};
+inline HeldLog& held_log() {
+  static HeldLog l;
+  return l;
+}
+inline std::ostream& info() { return held_log().open ? std::cerr : held_log().held; }
+inline void start_log() {
+  auto& l = held_log();
+  if (l.open) return;
+  l.open = true;
+  std::cerr << l.held.str() << std::flush;
+  l.held.str("");
+}
+
 /// Runs body(); maps bad input to exit status 2 and one line, other failures to 1.
 template <class F>
 int guarded_main(const char* prog, F&& body) {
+  // one line whatever the message holds (a name read from a file may carry a newline)
+  auto line = [](const char* what) {
+    std::string s;
+    for (const char* c = what; *c; ++c) {
+      if (*c == '\n')
+        s += "\\n";
+      else if (static_cast<unsigned char>(*c) < 32)
+        s += '?';
+      else
+        s += *c;
+    }
+    return s;
+  };
   try {
-    return body();
+    const int rc = body();
+    start_log();
+    return rc;
   } catch (const UsageError& e) {
-    std::cerr << prog << ": " << e.what() << "\n";
+    std::cerr << prog << ": " << line(e.what()) << "\n";
     return 2;
   } catch (const icedem::InputError& e) {
-    std::cerr << prog << ": " << e.what() << "\n";
+    std::cerr << prog << ": " << line(e.what()) << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    start_log();
+    std::cerr << prog << ": error: out of memory (the scene is too large for this machine)\n";
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << prog << ": error: " << e.what() << "\n";
+    start_log();
+    std::cerr << prog << ": error: " << line(e.what()) << "\n";
     return 1;
   }
 }
 
-/// Runs the plotting script with Debian's python (matplotlib); a missing python is a warning.
+/// Runs the plotting script with Debian's python (matplotlib) as a child process with an
+/// argument vector (no shell: a path with quotes or $(...) is passed as it is); quiet sends its
+/// output to /dev/null. A failed plot is a warning (the results are written already).
 inline void plot(const std::filesystem::path& script, const std::vector<std::string>& args,
                  bool quiet) {
   std::string py = "/usr/bin/python3";
   if (!std::filesystem::exists(py)) py = "python3";
-  std::string cmd = py + " \"" + script.string() + "\"";
-  for (const auto& a : args) cmd += " \"" + a + "\"";
-  if (quiet) cmd += " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::cerr << "warning: plotting failed (" << cmd << ")\n";
+  std::vector<std::string> argv_s = {py, script.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  }
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, py.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  const bool ok =
+      err == 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok)
+    std::cerr << "warning: plotting failed (" << py << " " << script.string()
+              << (err ? std::string(": ") + std::strerror(err) : std::string()) << ")\n";
 }
 
 /// The keys of a summary.json (its last line, a flat JSON object); `option` names the option
@@ -432,6 +646,26 @@ inline double summary_number(const std::map<std::string, std::string>& j, const 
   if (used == 0 || used != v.size() || !std::isfinite(x))
     throw UsageError(path + ": '" + key + "' is not a number");
   return x;
+}
+
+/// The options that never shape a run's state: where its output goes and how it is shown.
+inline bool output_option(const std::string& name) {
+  for (const char* k : {"out", "quiet", "threads", "vtk-every", "no-plot", "params",
+                        "checkpoint-every", "restart", "csv-every"})
+    if (name == k) return true;
+  return false;
+}
+/// The run's configuration as "--name = value" lines: every declared option but the output
+/// ones and those in `except`, in declaration order, values as given (after --params).
+inline std::string configuration(const Options& o, const std::vector<std::string>& except = {}) {
+  std::string c;
+  for (const auto& k : o.names()) {
+    if (output_option(k)) continue;
+    bool skip = false;
+    for (const auto& e : except) skip = skip || k == e;
+    if (!skip) c += "--" + k + " = " + o.str(k) + "\n";
+  }
+  return c;
 }
 
 /// state_hash as 16 hex digits (JSON numbers cannot hold 64 bits exactly).

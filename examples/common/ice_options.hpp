@@ -12,7 +12,9 @@
 #include <icedem/scene/level_ice.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "common/checkpointing.hpp"
 #include "common/cli.hpp"
 
 namespace icedem::cli {
@@ -21,30 +23,36 @@ namespace icedem::cli {
 /// re-declare any of them afterwards: Options::add replaces the default and help).
 inline void add_ice_options(Options& o, const std::string& out_default) {
   add_common(o, out_default);
-  o.add("cone-angle", "60", "cone angle from the horizontal [deg], in (0, 90)");
-  o.add("waterline-diameter", "1.0", "cone diameter at the waterline D [m]");
-  o.add("neck-diameter", "0.4", "cone top (neck) diameter D_T [m], < D");
-  o.add("cone-depth", "0.5", "extent of the cone below the waterline [m]");
-  o.add("leg-height", "1.5", "height of the vertical leg above the neck [m]");
-  o.add("ice-thickness", "0.2", "level ice thickness h [m]");
-  o.add("ice-speed", "0.8", "drift speed v [m/s], > 0");
-  o.add("duration", "3", "simulated time [s]");
-  o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D");
-  o.add("sheet-width", "0", "sheet width across the drift [m]; 0: 2.5 D");
-  o.add("gap", "0.1", "initial gap between the sheet edge and the cone at the waterline [m]");
-  o.add("structure-friction", "0.15", "ice-structure friction mu [-]");
-  o.add("water-density", "1025", "sea water density [kg/m^3]");
-  o.add("drag-coefficient", "0.8", "water drag coefficient C_d [-]");
-  o.add("damping", "0", "Cundall local damping alpha (0: none; water drag damps the sheet)");
+  o.add("cone-angle", "60", "cone angle from the horizontal [deg]", within(5, 85));
+  o.add("waterline-diameter", "1.0", "cone diameter at the waterline D [m]", positive_up_to(100));
+  o.add("neck-diameter", "0.4", "cone top (neck) diameter D_T [m], < D", within(0, 100));
+  o.add("cone-depth", "0.5", "extent of the cone below the waterline [m]", positive_up_to(100));
+  o.add("leg-height", "1.5", "height of the vertical leg above the neck [m]", positive_up_to(100));
+  o.add("ice-thickness", "0.2", "level ice thickness h [m]", positive_up_to(10));
+  o.add("ice-speed", "0.8", "drift speed v [m/s]", positive_up_to(20));
+  o.add("duration", "3", "simulated time [s]", within(0, 1e5));
+  o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D",
+        within(0, 1e4));
+  o.add("sheet-width", "0", "sheet width across the drift [m]; 0: 2.5 D", within(0, 1e4));
+  o.add("gap", "0.1", "initial gap between the sheet edge and the cone at the waterline [m]",
+        within(0, 100));
+  o.add("structure-friction", "0.15", "ice-structure friction mu [-]", within(0, 10));
+  o.add("water-density", "1025", "sea water density [kg/m^3]", within(10, 1e5));
+  o.add("drag-coefficient", "0.8", "water drag coefficient C_d [-]", within(0, 10));
+  o.add("damping", "0", "Cundall local damping alpha (0: none; water drag damps the sheet)",
+        {0, 1, false, true});
   o.add("flexural-strength", "0",
-        "ice flexural strength for ISO 19906 [Pa]; 0: from --params or 0.6e6");
-  o.add("ice-modulus", "0", "ice modulus E for ISO 19906 [Pa]; 0: the lattice modulus pi/4 E_b");
-  o.add("sample-every", "0", "record the load every N steps; 0: every 1 ms");
+        "ice flexural strength for ISO 19906 [Pa]; 0: from --params or 0.6e6", within(0, 1e10));
+  o.add("ice-modulus", "0", "ice modulus E for ISO 19906 [Pa]; 0: the lattice modulus pi/4 E_b",
+        within(0, 1e13));
+  o.add("sample-every", "0", "record the load every N steps; 0: every 1 ms", within(0, 1e9));
   o.add("timestep-fraction", "0.5",
-        "time step as a fraction of the guard's critical step (with --timestep 0)");
+        "time step as a fraction of the guard's critical step (with --timestep 0)",
+        positive_up_to(1));
   o.flag("no-plot", "skip the PNG plot");
-  o.add("particle-diameter", "0.1",
-        "particle diameter d [m] (h / d spheres through the thickness)");
+  o.flag("no-iso", "skip ISO 19906 (for scenes the standard's formulas do not cover)");
+  o.add("particle-diameter", "0.1", "particle diameter d [m] (h / d spheres through the thickness)",
+        positive_up_to(10));
 }
 
 /// The library's level-ice scene plus what the programs add.
@@ -60,8 +68,41 @@ struct IceScene : scene::LevelIce {
   std::filesystem::path out;
   std::string params_file;  ///< the bond parameters applied ("" : the option defaults)
   std::string note;         ///< a line for stderr about the bond parameters
+  bool no_iso = false;      ///< --no-iso: no ISO 19906 numbers
+  scene::IsoNumbers iso;    ///< ISO 19906 for the scene (checked before the run)
   [[nodiscard]] double r_contact() const { return contact_radius(cone); }
 };
+
+/// ISO 19906 for the scene, computed before anything is built: inputs the standard cannot take
+/// (a friction too high for the cone angle, a breaking ratio above 1) are refused naming the
+/// options that gave them and what the standard says.
+inline scene::IsoNumbers iso_for(const Options& o, const IceScene& s) {
+  try {
+    return scene::iso_numbers(s, s.cone, s.sigma_f, s.E_ice);
+  } catch (const InputError& e) {
+    throw iso_refusal(o, std::string(e.what()) + " (--no-iso runs without the standard)",
+                      {{"mu_i", {"friction"}},
+                       {"mu (", {"structure-friction", "cone-angle"}},
+                       {"H_B/", {"structure-friction", "cone-angle", "ice-modulus"}},
+                       {"sigma_f", {"flexural-strength"}},
+                       {"E (", {"ice-modulus", "bond-modulus"}},
+                       {"alpha", {"cone-angle"}},
+                       {"h (", {"ice-thickness"}},
+                       {"D_T", {"neck-diameter"}},
+                       {"D (", {"waterline-diameter"}},
+                       {"rho", {"density", "water-density"}}},
+                      "the scene");
+  }
+}
+
+/// About how many spheres a level-ice sheet of length x width holds (a bound).
+inline double sheet_particles(const IceScene& s, double length, double width) {
+  pack::BoxSpec b;
+  b.size = {length, width, s.h};
+  b.diameter = s.d;
+  b.lattice = s.sheet.lattice;
+  return pack::site_bound(b);
+}
 
 /// The calibrated parameter file for ice thickness h and particle diameter d, "" if none:
 /// docs/calibration/cone/h<h>_d<d>/params.json, h with %g, d with 3 decimals (trailing zeros
@@ -129,9 +170,8 @@ inline IceScene read_ice_scene(Options& o) {
   if (s.threads > 0) set_threads(s.threads);
   s.quiet = o.flag_value("quiet");
   s.no_plot = o.flag_value("no-plot");
-  s.out = o.str("out");
 
-  s.sheet.lattice = pack::parse_lattice(o.str("packing"));
+  s.sheet.lattice = lattice_option(o);
   s.sheet.jitter = o.in_range("jitter", 0, 0.2);
   s.sheet.radius_scatter = o.in_range("radius-scatter", 0, 0.5, false, true);
   s.sheet.seed = static_cast<std::uint64_t>(o.integer("seed", 0, 1LL << 62));
@@ -160,6 +200,8 @@ inline IceScene read_ice_scene(Options& o) {
   // layer: the guard assumes two unbonded neighbours pressing a sphere at once (not the six of
   // a dense granular pile), documented in the summary as contact_coordination.
   s.so.contact_coordination = 2;
+  // the guard covers drag at the speed of the fastest particle a sane run has (10 v)
+  s.so.guard_speed = 10 * s.v;
 
   s.sigma_f = o.non_negative("flexural-strength");
   if (s.sigma_f == 0) s.sigma_f = 0.6e6;
@@ -169,7 +211,8 @@ inline IceScene read_ice_scene(Options& o) {
   s.timestep_fraction = o.in_range("timestep-fraction", 0, 1, true);
   s.sample_every = o.integer("sample-every", 0, 1LL << 40);
   s.vtk_every = o.integer("vtk-every", 0, 1LL << 40);
-  std::filesystem::create_directories(s.out);
+  s.no_iso = o.flag_value("no-iso");
+  if (!s.no_iso) s.iso = iso_for(o, s);  // before anything is built: refused inputs name options
   if (!s.quiet && !s.params_file.empty()) {
     // calibrated strengths hold for the particle size and sheet depth they were fitted at
     std::ifstream pin(s.params_file);
@@ -192,7 +235,22 @@ inline IceScene read_ice_scene(Options& o) {
              " m, d = " + Json::num(s.d) +
              " m in docs/calibration/cone; the option defaults are used (calibrate: "
              "docs/calibration.md)\n";
+  s.out = prepare_out(o);  // the last check: a refused run creates nothing
   return s;
+}
+
+/// What a level-ice run must be restarted with (the checkpoint's configuration): every option
+/// that shapes the state but `except` and those that may change on a restart (the end time,
+/// ISO-only inputs, the output cadence), and the sheet the program built from them.
+inline std::string ice_configuration(const Options& o, double length, double width,
+                                     std::vector<std::string> except = {}) {
+  except.insert(except.end(), {"duration", "sample-every", "no-iso", "flexural-strength",
+                               "ice-modulus", "sheet-length", "sheet-width"});
+  std::ostringstream c;
+  c.precision(17);
+  c << configuration(o, except) << "sheet length [m] = " << length
+    << "\nsheet width [m] = " << width << "\n";
+  return c.str();
 }
 
 /// The time step (--timestep, or --timestep-fraction of the guard's critical step; a step above
@@ -209,9 +267,32 @@ StepPlan plan_steps(const IceScene& s, Sim& sim, double duration) {
   } catch (const InputError& e) {
     throw UsageError(std::string("--timestep: ") + e.what());
   }
-  p.steps = static_cast<std::int64_t>(std::ceil(duration / p.dt.dt));
+  const double steps = std::ceil(duration / p.dt.dt);
+  if (!(steps <= max_steps)) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "--duration = " << duration << " s at a time step of " << p.dt.dt << " s ("
+       << (s.timestep > 0 ? "--timestep"
+                          : "--timestep-fraction of the " + p.dt.limit.mode + " limit")
+       << "): " << steps << " steps, above the " << max_steps << " a program here runs";
+    throw UsageError(os.str());
+  }
+  p.steps = static_cast<std::int64_t>(steps);
   p.every = scene::sample_interval(p.dt.dt, s.sample_every);
   return p;
+}
+
+/// The recorder's and the run's records from a restored checkpoint's payload.
+inline void restore_records(const std::string& payload, load::LoadRecorder& rec,
+                            scene::RunResult& run) {
+  const Payload p = Payload::parse(payload);
+  try {
+    rec.restore(p.get("recorder"));
+    run.restore(p.get("run"));
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--restart: the checkpoint's records do not fit this run: ") +
+                     e.what());
+  }
 }
 
 /// Progress on stderr, 20 lines over the run (none when quiet): F_x of one structure.
@@ -238,6 +319,38 @@ inline void put_energy(Json& j, const EnergyLedger& e, const EnergyLedger& e0, d
   j.set("energy_dissipated_friction_j", e.dissipated_friction);
   j.set("energy_dissipated_damping_j", e.dissipated_damping);
   j.set("energy_released_by_breaks_j", e.released_by_breaks);
+}
+
+/// The keys every level-ice run reports: size, numerics, cost, state hash, the scene.
+template <class Sim>
+void put_ice_run(Json& j, const IceScene& sc, const Sim& sim, const StepPlan& plan,
+                 const scene::RunResult& run, std::int64_t start = 0) {
+  const auto n = static_cast<double>(sim.particles().size());
+  const auto ran = static_cast<double>(std::max<std::int64_t>(1, plan.steps - start));
+  j.set("max_particle_speed_m_s", run.vmax);
+  j.set("max_speed_over_drift", run.vmax / sc.v);
+  j.set("particles", static_cast<long long>(sim.particles().size()));
+  j.set("bonds", static_cast<long long>(sim.bonds().size()));
+  j.set("bonds_broken", static_cast<long long>(sim.cracks().size()));
+  j.set("bonds_broken_tensile", sim.cracks().tensile());
+  j.set("bonds_broken_shear", sim.cracks().shear());
+  j.set("steps", static_cast<long long>(plan.steps));
+  j.set("timestep_s", plan.dt.dt);
+  j.set("simulated_s", sim.time());
+  j.set("wall_s", run.wall_s);
+  j.set("restart_step", static_cast<long long>(start));
+  j.set("ns_per_particle_step", run.wall_s * 1e9 / (ran * n));  // of this process's steps
+  j.set("state_hash", hex64(sim.state_hash()));
+  j.set("cone_angle_deg", sc.cone.alpha_deg);
+  j.set("waterline_diameter_m", sc.cone.D);
+  j.set("neck_diameter_m", sc.cone.DT);
+  j.set("ice_thickness_m", sc.h);
+  j.set("ice_speed_m_s", sc.v);
+  j.set("particle_diameter_m", sc.d);
+  j.set("threads", max_threads());
+  j.set("damping", sc.damping);
+  j.set("contact_coordination", sc.so.contact_coordination);
+  j.set("params_file", sc.params_file);
 }
 
 }  // namespace icedem::cli

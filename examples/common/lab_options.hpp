@@ -8,25 +8,28 @@
 #include <icedem/io/csv.hpp>
 #include <icedem/io/frame_series.hpp>
 #include <icedem/scene/lab.hpp>
+#include <icedem/scene/three_point_bending.hpp>
 #include <icedem/sim/timestep_pick.hpp>
 #include <iostream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/checkpointing.hpp"
 #include "common/cli.hpp"
 
 namespace icedem::cli {
 
 /// Declares the options the lab tests share beyond add_common().
 inline void add_lab_options(Options& o) {
-  o.add("damping", "0.7", "Cundall local damping alpha in [0, 1) (quasi-static test)");
+  o.add("damping", "0.7", "Cundall local damping alpha (quasi-static test)", {0, 1, false, true});
   o.add("platen-friction", "0.1",
-        "sphere-platen / sphere-roller friction coefficient [-] (ice on steel)");
-  o.add("stop-fraction", "0.5",
-        "stop when the load has dropped below this fraction of the peak, in (0, 1)");
-  o.add("csv-every", "10", "write a CSV row every N steps (>= 1)");
+        "sphere-platen / sphere-roller friction coefficient [-] (ice on steel)", within(0, 10));
+  o.add("stop-fraction", "0.5", "stop when the load has dropped below this fraction of the peak",
+        {0, 1, true, true});
+  o.add("csv-every", "10", "write a CSV row every N steps", within(1, 1e12));
   o.flag("no-plot", "do not run plot.py (no PNG)");
   o.flag("contact-beside-bond",
          "a frictional contact acts beside every intact bond in compression (PFC's linear "
@@ -53,11 +56,7 @@ inline LabRun read_lab(Options& o) {
   s.params = o.str("params");
   if (!s.params.empty()) o.apply_params_file(s.params);
   m.diameter = o.positive("particle-diameter");
-  try {
-    m.lattice = pack::parse_lattice(o.str("packing"));
-  } catch (const InputError&) {
-    throw UsageError("--packing = " + o.str("packing") + ": must be sc, fcc or hcp");
-  }
+  m.lattice = lattice_option(o);
   m.jitter = o.in_range("jitter", 0, 0.2);
   m.radius_scatter = o.in_range("radius-scatter", 0, 0.5, false, true);
   m.density = o.positive("density");
@@ -77,14 +76,23 @@ inline LabRun read_lab(Options& o) {
   m.contact_beside_bond = o.flag_value("contact-beside-bond");
   s.timestep = o.non_negative("timestep");
   s.threads = static_cast<int>(o.integer("threads", 0, 4096));
-  s.out = o.str("out");
-  if (s.out.empty()) throw UsageError("--out: must not be empty");
+  s.out = prepare_out(o);
   s.vtk_every = o.integer("vtk-every", 0, std::numeric_limits<long long>::max());
   s.quiet = o.flag_value("quiet");
   s.stop_fraction = o.in_range("stop-fraction", 0, 1, true, true);
   s.csv_every = o.integer("csv-every", 1, std::numeric_limits<long long>::max());
   s.no_plot = o.flag_value("no-plot");
   return s;
+}
+
+/// A specimen box of the material is refused, before it is built, above max_particles.
+inline void check_specimen(const scene::LabMaterial& m, const Vec3<double>& size,
+                           const std::string& what) {
+  pack::BoxSpec b;
+  b.size = size;
+  b.diameter = m.diameter;
+  b.lattice = m.lattice;
+  check_particles(pack::site_bound(b), what + ", --particle-diameter = " + Json::num(m.diameter));
 }
 
 /// A specimen dimension must hold at least one particle.
@@ -94,6 +102,48 @@ inline double dimension(const Options& o, const std::string& name, double diamet
     throw UsageError("--" + name + " = " + o.str(name) + ": must be >= the particle diameter " +
                      o.str("particle-diameter") + " m");
   return v;
+}
+
+/// The beam and loading options of three_point_bending (scene::BendingSpec).
+inline void add_bending_options(Options& o) {
+  o.add("span", "1.5", "support distance L [m]", positive_up_to(100));
+  o.add("width", "0.25", "beam width b, along y and the roller axes [m]", positive_up_to(100));
+  o.add("depth", "0.25", "beam depth h, along z (the load direction) [m]", positive_up_to(100));
+  o.add("overhang", "0.1",
+        "beam length beyond each support [m] (the lattice may shorten it by up to d / 2)",
+        within(0, 100));
+  o.add("roller-radius", "0.05", "radius of the three rollers [m]", positive_up_to(10));
+  o.add("loading-speed", "0.01", "speed of the loading roller [m/s]", positive_up_to(10));
+  o.add("ramp-time", "0.01",
+        "the roller speed rises linearly from 0 over this time [s] (0: a sudden start)",
+        within(0, 100));
+  o.add("max-deflection", "0.005",
+        "stop at this load-roller travel if the post-peak drop has not come [m]",
+        positive_up_to(10));
+  o.add("poisson-ratio", "0.3", "nu for the Timoshenko shear correction, G = E / (2 (1 + nu))",
+        {0, 0.5, false, true});
+}
+
+/// Reads and checks add_bending_options (s: the common lab options, for the particle size).
+inline scene::BendingSpec read_bending(const Options& o, const LabRun& s) {
+  scene::BendingSpec b;
+  b.span = o.positive("span");
+  b.width = dimension(o, "width", s.m.diameter);
+  b.depth = dimension(o, "depth", s.m.diameter);
+  b.overhang = o.non_negative("overhang");
+  b.roller_radius = o.positive("roller-radius");
+  b.speed = o.positive("loading-speed");
+  b.ramp_time = o.non_negative("ramp-time");
+  b.max_deflection = o.positive("max-deflection");
+  b.poisson_ratio = o.in_range("poisson-ratio", 0, 0.5, false, true);
+  b.stop_fraction = s.stop_fraction;
+  if (b.span < 2 * s.m.diameter)
+    throw UsageError("--span = " + o.str("span") + ": must be >= 2 particle diameters (" +
+                     Json::num(2 * s.m.diameter) + " m)");
+  check_specimen(s.m, {b.span + 2 * b.overhang + 2 * s.m.diameter, b.width, b.depth},
+                 "--span = " + o.str("span") + ", --overhang = " + o.str("overhang") +
+                     ", --width = " + o.str("width") + ", --depth = " + o.str("depth"));
+  return b;
 }
 
 /// --timestep, or 0.2 of the guard's critical step; a step above the limit is bad input.
@@ -116,10 +166,10 @@ class Progress {
     const double t = clock_.seconds();
     if (t - last_ < 1.0) return;
     last_ = t;
-    std::cerr << prog_ << ": " << line() << "\n";
+    info() << prog_ << ": " << line() << "\n";
   }
   void say(const std::string& s) const {
-    if (!quiet_) std::cerr << prog_ << ": " << s << "\n";
+    if (!quiet_) info() << prog_ << ": " << s << "\n";
   }
 
  private:
@@ -139,6 +189,86 @@ inline std::string json_vec(const Vec3<double>& v) {
   s += Json::num(v.z());
   s += "]";
   return s;
+}
+
+/// The loop of a lab test (ThreePointBending, UniaxialCompression): steps until the test
+/// reports the post-peak drop or max_steps; a CSV row (row()) every --csv-every steps and at the
+/// end, the frame series, progress (line()). A run restored from a checkpoint (resumed) first
+/// records the step its checkpoint was taken in. Returns the stop reason: "post_peak_drop" or
+/// `no_drop` (the test ran out of steps first).
+template <class Test, class Sim, class Row, class Line>
+std::string run_lab(Test& test, Sim& sim, double dt, std::int64_t last_step, bool resumed,
+                    const LabRun& s, io::CsvWriter& csv, io::FrameSeries<Sim>& vtk,
+                    Progress& progress, const char* no_drop, Row&& row, Line&& line) {
+  start_log();
+  std::string reason = no_drop;
+  auto after = [&](bool dropped) {
+    if (sim.steps() % s.csv_every == 0 || dropped || sim.steps() >= last_step) csv.row(row());
+    vtk.maybe(sim);
+    progress.tick(line);
+    if (dropped) reason = "post_peak_drop";
+    return dropped;
+  };
+  if (resumed) {
+    after(test.record());
+  } else {
+    vtk.maybe(sim, true);
+  }
+  while (reason != "post_peak_drop" && sim.steps() < last_step) after(test.step(dt));
+  vtk.maybe(sim, true);
+  csv.close();
+  std::string option = no_drop;  // the limit's option: max_strain -> --max-strain
+  for (char& ch : option) ch = ch == '_' ? '-' : ch;
+  if (reason != "post_peak_drop")
+    progress.say("note: no post-peak drop before --" + option +
+                 ": the peak is the largest load reached, not a failure");
+  return reason;
+}
+
+/// Checkpointing of a lab test: the configuration (every option that shapes the state; the
+/// stop criteria and the cadence may change), the test's history and its CSV rows as payload;
+/// a restart restores them. Returns the step the run starts from.
+template <class Test, class Sim>
+std::int64_t lab_checkpointing(const Options& o, Test& test, Sim& sim, const LabRun& s,
+                               io::CsvWriter& csv, const std::vector<std::string>& may_change) {
+  std::vector<std::string> except = {"stop-fraction", "csv-every"};
+  except.insert(except.end(), may_change.begin(), may_change.end());
+  const std::int64_t start = apply_checkpointing(o, sim, s.out, configuration(o, except), [&] {
+    Payload p;
+    p.put("history", test.history());
+    p.put("csv", csv.body());
+    p.put("csv_rows", std::to_string(csv.rows()));
+    return p.str();
+  });
+  if (start > 0) {
+    const Payload p = Payload::parse(sim.restored_payload());
+    try {
+      test.restore_history(p.get("history"));
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--restart: ") + e.what());
+    }
+    csv.append_rows(p.get("csv"), std::stoul(p.get("csv_rows")));
+  }
+  return start;
+}
+
+/// The crack log's counts and its first crack (position, distance from x = 0, height above z0,
+/// mode, dominant term, time) in a summary.
+inline void put_cracks(Json& j, const CrackLog& c, double z0) {
+  if (c.size() > 0) {
+    const auto& c0 = c.events().front();
+    j.set_raw("first_crack_position_m", json_vec(c0.position));
+    j.set("first_crack_distance_from_midspan_m", std::abs(c0.position.x()));
+    j.set("first_crack_height_m", c0.position.z() - z0);
+    j.set("first_crack_mode", to_string(c0.mode));
+    j.set("first_crack_term", to_string(c0.term));
+    j.set("first_crack_time_s", c0.time);
+  } else {
+    j.set_raw("first_crack_position_m", "null");
+  }
+  j.set("bonds_broken", c.size());
+  j.set("bonds_broken_tensile", c.tensile());
+  j.set("bonds_broken_shear", c.shear());
 }
 
 /// Records the material and numerics of a run in the summary.

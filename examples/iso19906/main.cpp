@@ -10,6 +10,7 @@
 #include <icedem/iso19906.hpp>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "common/cli.hpp"
 
@@ -26,24 +27,30 @@ void row(const char* name, double v, const char* unit, const char* what) {
 int run(int argc, char** argv) {
   Options o("iso19906",
             "ISO 19906 ice action on a conical structure (Croasdale and Ralston), every term");
-  o.add("ice-thickness", "1", "level-ice thickness h [m]");
-  o.add("waterline-diameter", "5", "cone waterline diameter D [m]");
-  o.add("neck-diameter", "0", "cone-top (neck) diameter D_T [m], <= D (Ralston ride-up weight)");
-  o.add("cone-angle", "60", "cone angle from the horizontal alpha [deg], in (0, 90)");
-  o.add("structure-friction", "0.15", "ice-structure friction mu [-]");
-  o.add("ice-friction", "0.05", "ice-ice friction mu_i [-] (Croasdale rubble terms)");
-  o.add("flexural-strength", "0.7e6", "ice flexural strength sigma_f [Pa]");
-  o.add("ice-modulus", "8e9", "ice modulus E [Pa] (Croasdale)");
-  o.add("poisson-ratio", "0.3", "ice Poisson ratio nu [-], in [0, 0.5)");
-  o.add("ice-density", "916.2", "ice density rho_i [kg/m^3]");
-  o.add("water-density", "999.8", "water density rho_w [kg/m^3]");
-  o.add("rubble-height", "3", "rubble height (Croasdale) / ride-up thickness (Ralston) h_r [m]");
-  o.add("porosity", "0.3", "rubble porosity e [-], in [0, 1)");
-  o.add("rubble-angle", "40", "rubble slope angle theta [deg], in (0, cone-angle]");
-  o.add("rubble-friction-angle", "45", "rubble friction angle phi [deg], in [0, 90)");
-  o.add("cohesion", "0", "rubble cohesion c [Pa]");
-  o.add("gravity", "9.80665", "gravitational acceleration g [m/s^2]");
-  o.add("drift-speed", "0", "ice drift speed v [m/s]; > 0 adds the breaking frequency band");
+  using icedem::cli::positive_up_to;
+  using icedem::cli::within;
+  o.add("ice-thickness", "1", "level-ice thickness h [m]", within(1e-3, 100));
+  o.add("waterline-diameter", "5", "cone waterline diameter D [m]", within(1e-2, 1e3));
+  o.add("neck-diameter", "0", "cone-top (neck) diameter D_T [m], <= D (Ralston ride-up weight)",
+        within(0, 1e3));
+  o.add("cone-angle", "60", "cone angle from the horizontal alpha [deg]", {0, 90, true, true});
+  o.add("structure-friction", "0.15", "ice-structure friction mu [-]", within(0, 10));
+  o.add("ice-friction", "0.05", "ice-ice friction mu_i [-] (Croasdale rubble terms)",
+        within(0, 10));
+  o.add("flexural-strength", "0.7e6", "ice flexural strength sigma_f [Pa]", within(1e3, 1e9));
+  o.add("ice-modulus", "8e9", "ice modulus E [Pa] (Croasdale)", within(1e6, 1e13));
+  o.add("poisson-ratio", "0.3", "ice Poisson ratio nu [-]", {0, 0.5, false, true});
+  o.add("ice-density", "916.2", "ice density rho_i [kg/m^3]", within(10, 1e5));
+  o.add("water-density", "999.8", "water density rho_w [kg/m^3]", within(10, 1e5));
+  o.add("rubble-height", "3", "rubble height (Croasdale) / ride-up thickness (Ralston) h_r [m]",
+        within(0, 1e3));
+  o.add("porosity", "0.3", "rubble porosity e [-]", {0, 1, false, true});
+  o.add("rubble-angle", "40", "rubble slope angle theta [deg], <= cone-angle", {0, 90, true, true});
+  o.add("rubble-friction-angle", "45", "rubble friction angle phi [deg]", {0, 90, false, true});
+  o.add("cohesion", "0", "rubble cohesion c [Pa]", within(0, 1e9));
+  o.add("gravity", "9.80665", "gravitational acceleration g [m/s^2]", positive_up_to(100));
+  o.add("drift-speed", "0", "ice drift speed v [m/s]; > 0 adds the breaking frequency band",
+        within(0, 20));
   o.flag("two-d", "Croasdale 2D form: crack length l_c = D instead of D + pi^2 L_c / 4");
   o.flag("ralston-ice-density-in-g", "Ralston G with rho_i as IceFloe codes it (ISO: rho_w)");
   o.add("out", "out/iso19906", "output directory (summary.json)");
@@ -64,7 +71,10 @@ int run(int argc, char** argv) {
   in.rho_w = o.positive("water-density");
   in.h_r = o.non_negative("rubble-height");
   in.e = o.in_range("porosity", 0, 1, false, true);
-  in.theta = o.in_range("rubble-angle", 0, in.alpha, true, false);
+  in.theta = o.num("rubble-angle");
+  if (in.theta > in.alpha)
+    throw UsageError("--rubble-angle = " + o.str("rubble-angle") +
+                     ": must be <= --cone-angle = " + o.str("cone-angle"));
   in.phi = o.in_range("rubble-friction-angle", 0, 90, false, true);
   in.c = o.non_negative("cohesion");
   in.g = o.positive("gravity");
@@ -78,8 +88,7 @@ int run(int argc, char** argv) {
   const bool two_d = o.flag_value("two-d");
   const bool rho_i_in_G = o.flag_value("ralston-ice-density-in-g");
   const bool quiet = o.flag_value("quiet");
-  const std::string out_dir = o.str("out");
-  if (out_dir.empty()) throw UsageError("--out: must not be empty");
+  const std::string out_dir = icedem::cli::prepare_out(o).string();
 
   icedem::iso::CroasdaleOptions co;
   co.three_d = !two_d;
@@ -90,9 +99,16 @@ int run(int argc, char** argv) {
   try {
     cr = icedem::iso::croasdale(in, co);
     ra = icedem::iso::ralston(in, ro);
-  } catch (const icedem::InputError& e) {  // friction too high for the cone angle
-    throw UsageError("--structure-friction = " + o.str("structure-friction") +
-                     " with --cone-angle = " + o.str("cone-angle") + ": " + e.what());
+  } catch (const icedem::InputError& e) {  // what the standard cannot take, by the options
+    throw icedem::cli::iso_refusal(o, e.what(),
+                                   {{"mu_i", {"ice-friction"}},
+                                    {"mu (", {"structure-friction", "cone-angle"}},
+                                    {"H_B/", {"structure-friction", "cone-angle", "ice-modulus"}},
+                                    {"sigma_f", {"flexural-strength"}},
+                                    {"E (", {"ice-modulus"}},
+                                    {"theta", {"rubble-angle", "cone-angle"}},
+                                    {"h_r", {"rubble-height"}}},
+                                   "the inputs");
   }
   const double sh2 = in.sigma_f * in.h * in.h;
   const double Dh = in.D / in.h;

@@ -2,9 +2,20 @@
 // rollers, pressed at mid-span, until its first bond breaks.
 #include <icedem/icedem.hpp>
 #include <iostream>
+#include <string>
 using namespace icedem;
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {  // the sketch takes no options
+    const std::string a = argv[1];
+    if (a == "--help" || a == "-h") {
+      std::cout << "quickstart: the README's usage sketch (a bonded beam on two rollers pressed "
+                   "at mid-span until its first bond breaks); it takes no options\n";
+      return 0;
+    }
+    std::cerr << "quickstart: unknown option '" << a << "' (it takes none; see --help)\n";
+    return 2;
+  }
   auto pk = pack::beam<double>(1.0, 0.2, 0.2, 0.05);  // length, width, depth, diameter [m]
   ParticleStore<double> ice;
   ice.append(pk.positions, pk.radii, 920.0);  // density [kg/m^3]

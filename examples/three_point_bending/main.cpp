@@ -12,6 +12,7 @@
 // --vtk-every > 0 (particles.pvd, bonds.pvd, vtk/), summary.json (also the last stdout line).
 #include <cmath>
 #include <icedem/scene/three_point_bending.hpp>
+#include <memory>
 #include <string>
 
 #include "common/checkpointing.hpp"
@@ -25,24 +26,20 @@ using cli::Json;
 template <class S>
 int run_as(cli::Options& o) {
   const cli::LabRun s = cli::read_lab(o);
-  scene::BendingSpec b;
-  b.span = o.positive("span");
-  b.width = cli::dimension(o, "width", s.m.diameter);
-  b.depth = cli::dimension(o, "depth", s.m.diameter);
-  b.overhang = o.non_negative("overhang");
-  b.roller_radius = o.positive("roller-radius");
-  b.speed = o.positive("loading-speed");
-  b.ramp_time = o.non_negative("ramp-time");
-  b.max_deflection = o.positive("max-deflection");
-  b.poisson_ratio = o.in_range("poisson-ratio", 0, 0.5, false, true);
-  b.stop_fraction = s.stop_fraction;
-  if (b.span < 2 * s.m.diameter)
-    throw cli::UsageError("--span = " + o.str("span") + ": must be >= 2 particle diameters (" +
-                          Json::num(2 * s.m.diameter) + " m)");
+  const scene::BendingSpec b = cli::read_bending(o, s);
   set_threads(s.threads);
   cli::Progress progress("three_point_bending", s.quiet);
   cli::Stopwatch wall;
-  scene::ThreePointBending<S> test(s.m, b);
+  const auto test_ptr = [&] {
+    try {
+      return std::make_unique<scene::ThreePointBending<S>>(s.m, b);
+    } catch (const InputError& e) {  // "overhang = ...": the beam does not reach its supports
+      const std::string m = e.what();
+      if (m.rfind("overhang", 0) == 0) throw cli::UsageError("--" + m);
+      throw;
+    }
+  }();
+  auto& test = *test_ptr;
   auto& sim = test.sim();
   const TimestepChoice dt = cli::lab_timestep(sim, s);
   if (!test.supports_under_spheres())
@@ -50,8 +47,6 @@ int run_as(cli::Options& o) {
         "note: the supports fall between columns of spheres; the beam pivots on the "
         "inner ones, which shortens the effective span by up to one diameter (a span "
         "that is a multiple of the lattice spacing along x avoids it)");
-  // --restart: the state of a checkpoint written by the same options; the loop goes on from it
-  const std::int64_t start = cli::apply_checkpointing(o, sim, s.out);
   progress.say(std::to_string(sim.particles().size()) + " particles, " +
                std::to_string(sim.bonds().size()) + " bonds, beam " + Json::num(test.length()) +
                " x " + Json::num(test.width()) + " x " + Json::num(test.depth()) + " m on span " +
@@ -67,32 +62,30 @@ int run_as(cli::Options& o) {
                                {"bonds_broken", "-"},
                                {"bonds_broken_tensile", "-"},
                                {"bonds_broken_shear", "-"}});
+  // --checkpoint-every / --restart: the checkpoint carries the configuration, the history and
+  // the CSV rows so far; a restarted run goes on from its step and reports the whole test
+  const std::int64_t start = cli::lab_checkpointing(o, test, sim, s, csv, {"max-deflection"});
   io::FrameSeries<scene::LabSim<S>> vtk(s.out, s.vtk_every, sim, start > 0);
-  vtk.maybe(sim, true);
-  std::string stop_reason = "max_deflection";
-  const auto max_steps = test.max_steps(dt.dt);
   const auto& c = sim.cracks();
-  for (std::int64_t k = start; k < max_steps; ++k) {
-    const bool dropped = test.step(dt.dt);
-    if (sim.steps() % s.csv_every == 0 || dropped || k + 1 == max_steps)
-      csv.row({sim.time(), test.travel.back(), test.deflection.back(), test.force.back(),
-               test.support.back(), test.force.back() * test.stress_per_newton(),
-               static_cast<double>(c.size()), static_cast<double>(c.tensile()),
-               static_cast<double>(c.shear())});
-    vtk.maybe(sim);
-    progress.tick([&] {
-      return "step " + std::to_string(sim.steps()) + "  t " + Json::num(sim.time()) +
-             " s  deflection " + Json::num(test.deflection.back()) + " m  force " +
-             Json::num(test.force.back()) + " N  peak " + Json::num(test.peak) + " N  broken " +
-             std::to_string(c.size());
-    });
-    if (dropped) {
-      stop_reason = "post_peak_drop";
-      break;
-    }
-  }
-  vtk.maybe(sim, true);
-  csv.close();
+  const std::string stop_reason = cli::run_lab(
+      test, sim, dt.dt, test.max_steps(dt.dt), start > 0, s, csv, vtk, progress, "max_deflection",
+      [&]() -> std::vector<double> {
+        return {sim.time(),
+                test.travel.back(),
+                test.deflection.back(),
+                test.force.back(),
+                test.support.back(),
+                test.force.back() * test.stress_per_newton(),
+                static_cast<double>(c.size()),
+                static_cast<double>(c.tensile()),
+                static_cast<double>(c.shear())};
+      },
+      [&] {
+        return "step " + std::to_string(sim.steps()) + "  t " + Json::num(sim.time()) +
+               " s  deflection " + Json::num(test.deflection.back()) + " m  force " +
+               Json::num(test.force.back()) + " N  peak " + Json::num(test.peak) + " N  broken " +
+               std::to_string(c.size());
+      });
 
   const auto fit = test.slope(), tfit = test.load_point_slope();
   const double k = fit.slope, E_eb = test.modulus_euler_bernoulli(k);
@@ -107,35 +100,24 @@ int run_as(cli::Options& o) {
   j.set("flexural_strength_pa", sigma_f);
   j.set("deflection_at_peak_m", defl_peak);
   j.set("load_displacement_at_peak_m", test.travel.empty() ? 0.0 : test.travel[ip]);
-  j.set("elastic_slope_n_m", k);
-  j.set("elastic_slope_fit_r2", fit.r2);
-  j.set("load_point_slope_n_m", tfit.slope);
-  j.set("effective_modulus_pa", E_t);
-  j.set("effective_modulus_euler_bernoulli_pa", E_eb);
+  j.set_or_na("elastic_slope_n_m", k);
+  j.set_or_na("elastic_slope_fit_r2", fit.r2);
+  j.set_or_na("load_point_slope_n_m", tfit.slope);
+  j.set_or_na("effective_modulus_pa", E_t);
+  j.set_or_na("effective_modulus_euler_bernoulli_pa", E_eb);
   j.set("modulus_method",
         "Timoshenko: delta = F L^3/(48 E I) + F L/(4 kappa_s G A), kappa_s = 5/6, G = E/(2(1+nu))");
   j.set("poisson_ratio_assumed", b.poisson_ratio);
   j.set("modulus_fit_window", "20-50 % of the peak force, rising branch");
-  if (c.size() > 0) {
-    const auto& c0 = c.events().front();
-    j.set_raw("first_crack_position_m", cli::json_vec(c0.position));
-    j.set("first_crack_distance_from_midspan_m", std::abs(c0.position.x()));
-    j.set("first_crack_height_m", c0.position.z() - test.extents_m().lo.z());
-    j.set("first_crack_mode", to_string(c0.mode));
-    j.set("first_crack_term", to_string(c0.term));
-    j.set("first_crack_time_s", c0.time);
-  } else {
-    j.set_raw("first_crack_position_m", "null");
-  }
-  j.set("bonds_broken", c.size());
-  j.set("bonds_broken_tensile", c.tensile());
-  j.set("bonds_broken_shear", c.shear());
+  cli::put_cracks(j, c, test.extents_m().lo.z());
   j.set("stop_reason", stop_reason);
   j.set("support_to_load_ratio_at_peak",
         test.support.empty() || peak <= 0 ? 0.0 : test.support[ip] / peak);
   j.set("particles", static_cast<long long>(sim.particles().size()));
   j.set("bonds", static_cast<long long>(sim.bonds().size()));
   j.set("steps", static_cast<long long>(sim.steps()));
+  j.set("restart_step", static_cast<long long>(start));
+  j.set("state_hash", cli::hex64(sim.state_hash()));
   j.set("wall_s", wall_s);
   j.set("span_m", b.span);
   j.set("width_m", test.width());
@@ -161,10 +143,6 @@ int run_as(cli::Options& o) {
                Json::num(sigma_f / 1e6) + " MPa, E = " + Json::num(E_t / 1e9) +
                " GPa (Euler-Bernoulli " + Json::num(E_eb / 1e9) + " GPa), " +
                std::to_string(c.size()) + " bonds broken, " + Json::num(wall_s) + " s");
-  if (stop_reason != "post_peak_drop")
-    progress.say(
-        "note: no post-peak drop before --max-deflection: the peak is the largest load "
-        "reached, not a failure");
   cli::finish(j, s.out);
   return 0;
 }
@@ -175,19 +153,7 @@ int run(int argc, char** argv) {
       "numerical three-point bending test of a bonded ice beam on two rollers (Di et al. 2017)");
   cli::add_common(o, "out/three_point_bending");
   cli::add_lab_options(o);
-  o.add("span", "1.5", "support distance L [m]");
-  o.add("width", "0.25", "beam width b, along y and the roller axes [m]");
-  o.add("depth", "0.25", "beam depth h, along z (the load direction) [m]");
-  o.add("overhang", "0.1",
-        "beam length beyond each support [m] (the lattice may shorten it by up to d / 2)");
-  o.add("roller-radius", "0.05", "radius of the three rollers [m]");
-  o.add("loading-speed", "0.01", "speed of the loading roller [m/s]");
-  o.add("ramp-time", "0.01",
-        "the roller speed rises linearly from 0 over this time [s] (0: a sudden start)");
-  o.add("max-deflection", "0.005",
-        "stop at this load-roller travel if the post-peak drop has not come [m]");
-  o.add("poisson-ratio", "0.3",
-        "nu for the Timoshenko shear correction, G = E / (2 (1 + nu)), in [0, 0.5)");
+  cli::add_bending_options(o);
   cli::add_scalar_option(o);
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;

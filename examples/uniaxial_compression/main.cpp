@@ -28,13 +28,16 @@ int run(int argc, char** argv) {
         "lattice: sc, fcc or hcp (this test: hcp; sc carries no shear along its axis and never "
         "fails)");
   cli::add_lab_options(o);
-  o.add("width", "0.3", "specimen width along x [m]");
-  o.add("depth", "0.3", "specimen depth along y [m]");
-  o.add("height", "0.6", "specimen height along z, the loading axis [m]");
-  o.add("loading-speed", "0.05", "speed of the top platen [m/s] (strain rate = speed / height)");
+  o.add("width", "0.3", "specimen width along x [m]", cli::positive_up_to(100));
+  o.add("depth", "0.3", "specimen depth along y [m]", cli::positive_up_to(100));
+  o.add("height", "0.6", "specimen height along z, the loading axis [m]", cli::positive_up_to(100));
+  o.add("loading-speed", "0.05", "speed of the top platen [m/s] (strain rate = speed / height)",
+        cli::positive_up_to(10));
   o.add("ramp-time", "0.002",
-        "the platen speed rises linearly from 0 over this time [s] (0: a sudden start)");
-  o.add("max-strain", "0.01", "stop at this platen strain if the post-peak drop has not come [-]");
+        "the platen speed rises linearly from 0 over this time [s] (0: a sudden start)",
+        cli::within(0, 100));
+  o.add("max-strain", "0.01", "stop at this platen strain if the post-peak drop has not come [-]",
+        cli::positive_up_to(0.5));
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
 
@@ -47,6 +50,9 @@ int run(int argc, char** argv) {
   cs.ramp_time = o.non_negative("ramp-time");
   cs.max_strain = o.in_range("max-strain", 0, 0.5, true, false);
   cs.stop_fraction = s.stop_fraction;
+  cli::check_specimen(s.m, {cs.width, cs.depth, cs.height},
+                      "--width = " + o.str("width") + ", --depth = " + o.str("depth") +
+                          ", --height = " + o.str("height"));
   set_threads(s.threads);
   cli::Progress progress("uniaxial_compression", s.quiet);
   cli::Stopwatch wall;
@@ -54,8 +60,6 @@ int run(int argc, char** argv) {
   auto& sim = test.sim();
   const TimestepChoice dt = cli::lab_timestep(sim, s);
   const auto& ex = test.extents_m();
-  // --restart: the state of a checkpoint written by the same options; the loop goes on from it
-  const std::int64_t start = cli::apply_checkpointing(o, sim, s.out);
   progress.say(std::to_string(sim.particles().size()) + " particles, " +
                std::to_string(sim.bonds().size()) + " bonds, specimen " + Json::num(ex.size().x()) +
                " x " + Json::num(ex.size().y()) + " x " + Json::num(ex.size().z()) +
@@ -73,34 +77,32 @@ int run(int argc, char** argv) {
                                {"bonds_broken", "-"},
                                {"bonds_broken_tensile", "-"},
                                {"bonds_broken_shear", "-"}});
+  // --checkpoint-every / --restart: the checkpoint carries the configuration, the history and
+  // the CSV rows so far; a restarted run goes on from its step and reports the whole test
+  const std::int64_t start = cli::lab_checkpointing(o, test, sim, s, csv, {"max-strain"});
   io::FrameSeries<scene::LabSim<double>> vtk(s.out, s.vtk_every, sim, start > 0);
-  vtk.maybe(sim, true);
-  std::string stop_reason = "max_strain";
-  const auto max_steps = test.max_steps(dt.dt);
   const auto& c = sim.cracks();
-  for (std::int64_t k = start; k < max_steps; ++k) {
-    const bool dropped = test.step(dt.dt);
-    if (sim.steps() % s.csv_every == 0 || dropped || k + 1 == max_steps) {
-      const auto& top = sim.structure(test.top_platen());
-      csv.row({sim.time(), -top.displacement.z(), test.strain.back(), test.specimen_strain.back(),
-               test.stress.back(), top.force.z(), -sim.structure(test.bottom_platen()).force.z(),
-               static_cast<double>(c.size()), static_cast<double>(c.tensile()),
-               static_cast<double>(c.shear())});
-    }
-    vtk.maybe(sim);
-    progress.tick([&] {
-      return "step " + std::to_string(sim.steps()) + "  t " + Json::num(sim.time()) +
-             " s  strain " + Json::num(test.strain.back()) + "  stress " +
-             Json::num(test.stress.back() / 1e6) + " MPa  peak " + Json::num(test.peak / 1e6) +
-             " MPa  broken " + std::to_string(c.size());
-    });
-    if (dropped) {
-      stop_reason = "post_peak_drop";
-      break;
-    }
-  }
-  vtk.maybe(sim, true);
-  csv.close();
+  const auto& top = sim.structure(test.top_platen());
+  const std::string stop_reason = cli::run_lab(
+      test, sim, dt.dt, test.max_steps(dt.dt), start > 0, s, csv, vtk, progress, "max_strain",
+      [&]() -> std::vector<double> {
+        return {sim.time(),
+                -top.displacement.z(),
+                test.strain.back(),
+                test.specimen_strain.back(),
+                test.stress.back(),
+                top.force.z(),
+                -sim.structure(test.bottom_platen()).force.z(),
+                static_cast<double>(c.size()),
+                static_cast<double>(c.tensile()),
+                static_cast<double>(c.shear())};
+      },
+      [&] {
+        return "step " + std::to_string(sim.steps()) + "  t " + Json::num(sim.time()) +
+               " s  strain " + Json::num(test.strain.back()) + "  stress " +
+               Json::num(test.stress.back() / 1e6) + " MPa  peak " + Json::num(test.peak / 1e6) +
+               " MPa  broken " + std::to_string(c.size());
+      });
 
   const auto fit = test.modulus(), gfit = test.specimen_modulus();
   const double peak = test.peak, wall_s = wall.seconds();
@@ -112,14 +114,14 @@ int run(int argc, char** argv) {
   j.set("compressive_strength_pa", peak);
   j.set("peak_strain", e_peak);
   j.set("peak_force_n", peak * test.area());
-  j.set("youngs_modulus_pa", fit.slope);
-  j.set("youngs_modulus_fit_r2", fit.r2);
-  j.set("youngs_modulus_specimen_pa", gfit.slope);
+  j.set_or_na("youngs_modulus_pa", fit.slope);
+  j.set_or_na("youngs_modulus_fit_r2", fit.r2);
+  j.set_or_na("youngs_modulus_specimen_pa", gfit.slope);
   j.set("modulus_fit_window", "20-50 % of the peak stress, rising branch");
   j.set("bonds_broken", c.size());
   j.set("bonds_broken_tensile", c.tensile());
   j.set("bonds_broken_shear", c.shear());
-  j.set("bonds_broken_at_peak", test.broken.empty() ? std::size_t{0} : test.broken[ip]);
+  j.set("bonds_broken_at_peak", test.broken.empty() ? 0.0 : test.broken[ip]);
   j.set("bonds_broken_fraction",
         nbonds > 0 ? static_cast<double>(c.size()) / static_cast<double>(nbonds) : 0.0);
   j.set("stop_reason", stop_reason);
@@ -127,6 +129,8 @@ int run(int argc, char** argv) {
   j.set("particles", static_cast<long long>(sim.particles().size()));
   j.set("bonds", static_cast<long long>(nbonds));
   j.set("steps", static_cast<long long>(sim.steps()));
+  j.set("restart_step", static_cast<long long>(start));
+  j.set("state_hash", cli::hex64(sim.state_hash()));
   j.set("wall_s", wall_s);
   j.set("width_m", ex.size().x());
   j.set("depth_m", ex.size().y());
@@ -150,10 +154,6 @@ int run(int argc, char** argv) {
                Json::num(e_peak) + ", E = " + Json::num(fit.slope / 1e9) +
                " GPa (specimen strain: " + Json::num(gfit.slope / 1e9) + " GPa), " +
                std::to_string(c.size()) + " bonds broken, " + Json::num(wall_s) + " s");
-  if (stop_reason != "post_peak_drop")
-    progress.say(
-        "note: no post-peak drop before --max-strain: the peak is the largest load "
-        "reached, not a failure");
   cli::finish(j, s.out);
   return 0;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../../examples/common/cli.hpp"
+#include "shell.hpp"
 
 namespace icedem::test {
 
@@ -44,17 +45,6 @@ inline fs::path work_dir(const std::string& name) {
   return d;
 }
 
-inline std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
 #ifdef ICEDEM_BIN_DIR
 inline constexpr bool have_bin_dir = true;
 inline fs::path binary(const std::string& name) { return fs::path(ICEDEM_BIN_DIR) / name; }
@@ -67,15 +57,12 @@ inline fs::path binary(const std::string& name) { return fs::path(name); }
 inline Result run_example(const std::string& name, const std::vector<std::string>& args,
                           const fs::path& dir, const std::string& tag) {
   const fs::path o = dir / (tag + ".stdout"), e = dir / (tag + ".stderr");
-  std::string cmd = quote(binary(name).string());
-  for (const auto& a : args) {
-    cmd += ' ';  // (not " " + quote(a): GCC 12 reports a false -Wrestrict there)
-    cmd += quote(a);
-  }
-  cmd += " > " + quote(o.string()) + " 2> " + quote(e.string()) + " < /dev/null";
-  const int st = std::system(cmd.c_str());
+  std::vector<std::string> words{binary(name).string()};
+  words.insert(words.end(), args.begin(), args.end());
+  const std::string cmd =
+      command_line(words) + " > " + quote(o.string()) + " 2> " + quote(e.string()) + " < /dev/null";
   Result r;
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.rc = exit_status(cmd);
   r.out = slurp(o);
   r.err = slurp(e);
   return r;

@@ -6,7 +6,9 @@
 # 1. configures a fresh build of the icedem source tree (tests/examples/bench
 #    OFF) and installs it into ${WORK_DIR}/prefix,
 # 2. configures + builds tests/package/consumer against that prefix,
-# 3. runs the consumer and checks that it prints the expected version.
+# 3. runs the consumer and checks that it prints the expected version,
+# 4. builds a real example program, examples/cone_ice, on its own against the same prefix (its
+#    CMakeLists.txt is a find_package consumer too) and runs a tiny scene with it.
 cmake_minimum_required(VERSION 3.20)
 
 foreach(var IN ITEMS ICEDEM_SOURCE_DIR CONSUMER_SOURCE_DIR WORK_DIR EXPECTED_VERSION)
@@ -97,5 +99,27 @@ string(FIND "${step_output}" "${EXPECTED_VERSION}" _pos)
 if(_pos EQUAL -1)
   message(FATAL_ERROR "[package test] consumer output does not contain version "
                       "'${EXPECTED_VERSION}':\n${step_output}")
+endif()
+
+# --- 4. a real example through find_package ----------------------------------
+if(DEFINED EXAMPLE_SOURCE_DIR AND NOT EXAMPLE_SOURCE_DIR STREQUAL "")
+  set(_example_build "${WORK_DIR}/example-build")
+  # Debug (-O0): the fastest to compile; the scene below is a few hundred steps
+  run_step("configure example"
+    "${CMAKE_COMMAND}" -S "${EXAMPLE_SOURCE_DIR}" -B "${_example_build}" ${_gen_args}
+      -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_PREFIX_PATH=${_prefix}" -DCMAKE_FIND_PACKAGE_PREFER_CONFIG=ON)
+  run_step("build example" "${CMAKE_COMMAND}" --build "${_example_build}" --parallel 2)
+  get_filename_component(_name "${EXAMPLE_SOURCE_DIR}" NAME)
+  find_program(_ex NAMES ${_name} PATHS "${_example_build}" NO_DEFAULT_PATH NO_CACHE)
+  if(NOT _ex)
+    message(FATAL_ERROR "[package test] example executable ${_name} not found in ${_example_build}")
+  endif()
+  run_step("run example" "${_ex}" --duration 0.05 --gap 0.02 --sheet-length 0.8 --sheet-width 0.6
+           --quiet --no-plot --out "${WORK_DIR}/example-out")
+  string(FIND "${step_output}" "\"state_hash\"" _pos)
+  if(_pos EQUAL -1 OR NOT EXISTS "${WORK_DIR}/example-out/summary.json")
+    message(FATAL_ERROR "[package test] ${_name} wrote no summary:\n${step_output}")
+  endif()
+  message(STATUS "[package test] ${_name} built through find_package ran a scene")
 endif()
 message(STATUS "[package test] OK")

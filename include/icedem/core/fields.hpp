@@ -78,9 +78,11 @@ struct Traits<std::vector<Eigen::Quaternion<S>>> {
   static void resize(std::vector<Eigen::Quaternion<S>>& f, std::size_t n) {
     f.resize(n, Eigen::Quaternion<S>::Identity());
   }
-  static S* data(std::vector<Eigen::Quaternion<S>>& f) { return f.data()->coeffs().data(); }
+  static S* data(std::vector<Eigen::Quaternion<S>>& f) {
+    return f.empty() ? nullptr : f.data()->coeffs().data();
+  }
   static const S* data(const std::vector<Eigen::Quaternion<S>>& f) {
-    return f.data()->coeffs().data();
+    return f.empty() ? nullptr : f.data()->coeffs().data();
   }
 };
 template <class F>

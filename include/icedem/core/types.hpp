@@ -6,8 +6,13 @@
 
 /// Forces inlining of the small per-pair and per-particle kernels: at -O2 GCC otherwise keeps
 /// Eigen's cross products and the bond rotations out of line in the OpenMP-outlined loops
-/// (measured: 2x slower bond stage).
-#if defined(__GNUC__)
+/// (measured: 2x slower bond stage). Sanitizer builds (and ICEDEM_NO_FORCED_INLINE) leave the
+/// choice to the compiler: they check correctness, not speed, and flattening the kernels into
+/// instrumented code is most of their compile time.
+#if defined(__SANITIZE_ADDRESS__) && !defined(ICEDEM_NO_FORCED_INLINE)
+#define ICEDEM_NO_FORCED_INLINE 1
+#endif
+#if defined(__GNUC__) && !defined(ICEDEM_NO_FORCED_INLINE)
 #define ICEDEM_INLINE [[gnu::always_inline, gnu::flatten]] inline
 #else
 #define ICEDEM_INLINE inline
@@ -15,7 +20,7 @@
 /// The same for the loop bodies handed to parallel_for and friends (core/parallel.hpp): a lambda
 /// called from the parallel and the serial branch is otherwise left out of line by GCC in the
 /// OpenMP-outlined loop (measured: +12 % on the integrator). Goes after the parameter list.
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(ICEDEM_NO_FORCED_INLINE)
 #define ICEDEM_LAMBDA_INLINE __attribute__((always_inline))
 #else
 #define ICEDEM_LAMBDA_INLINE

@@ -3,6 +3,7 @@
 // water.hpp). Each is a small value type with apply(); BodyForces<...> composes several.
 #include <algorithm>
 #include <concepts>
+#include <limits>
 #include <tuple>
 #include <vector>
 
@@ -17,6 +18,14 @@ struct BodyState {
   Vec3<S> x, v, omega;
   S radius, mass;
   index_t index;  ///< position in the particle store
+};
+
+/// What limits the time step of a body force on one particle (critical_step, optional member
+/// of a body force): the step and the mode, e.g. buoyancy's hydrostatic stiffness or the
+/// relaxation rate of drag at the speed the guard must cover.
+struct BodyLimit {
+  double dt = std::numeric_limits<double>::infinity();
+  const char* mode = "none";
 };
 
 /// Constant gravitational acceleration g (default -9.80665 m/s^2 along z).
@@ -99,6 +108,22 @@ struct BodyForces {
   }
   [[nodiscard]] S potential(const BodyState<S>& b) const {
     return std::apply([&](const auto&... x) { return (S(0) + ... + x.potential(b)); }, forces);
+  }
+  /// The tightest limit of the members that have one.
+  [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double speed) const {
+    BodyLimit best;
+    std::apply(
+        [&](const auto&... x) {
+          auto one = [&](const auto& y) {
+            if constexpr (requires { y.critical_step(b, speed); }) {
+              const BodyLimit l = y.critical_step(b, speed);
+              if (l.dt < best.dt) best = l;
+            }
+          };
+          (one(x), ...);
+        },
+        forces);
+    return best;
   }
 };
 

@@ -98,6 +98,13 @@ struct Buoyancy {
   void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>&) const {
     f.z() += force(b.radius, b.x.z());
   }
+  /// The largest hydrostatic stiffness of a sphere, -dF/dz = rho_w g pi R^2 (its equator at the
+  /// waterline), on the sphere alone: dt_crit = 2 sqrt(m / k).
+  [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double) const {
+    const double k = static_cast<double>(p.water_density * p.g * S(pi) * b.radius * b.radius);
+    if (!(k > 0)) return {};
+    return {2 * std::sqrt(static_cast<double>(b.mass) / k), "buoyancy (hydrostatic stiffness)"};
+  }
 
   /// Potential energy of the buoyancy force [J] (zero when the sphere is out of the water).
   [[nodiscard]] S potential(const BodyState<S>& b) const {
@@ -176,6 +183,22 @@ struct WaterDrag {
     if (water::cap_height(b.radius, z, p.level) <= S(0)) return;
     f += force(b.radius, z, b.v);
     t += torque(b.radius, z, b.omega);
+  }
+  /// Explicit stability of the drag of a fully submerged sphere moving at `speed` relative to
+  /// the ground (plus the current) and spinning at speed / R: the relaxation rates of the
+  /// linearised quadratic laws, rho_w C_d pi R^2 u / m and rho_w C_r R^5 w / I, must stay below
+  /// 2 / dt.
+  [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double speed) const {
+    const double R = static_cast<double>(b.radius), m = static_cast<double>(b.mass);
+    const double rho = static_cast<double>(p.water_density);
+    const double u = speed + static_cast<double>(p.current.norm());
+    const double rate_t = rho * static_cast<double>(p.drag_coefficient) * pi * R * R * u / m;
+    const double w = speed / R, I = 0.4 * m * R * R;
+    const double rate_r =
+        rho * static_cast<double>(p.rotational_drag_coefficient) * R * R * R * R * R * w / I;
+    const double rate = std::max(rate_t, rate_r);
+    if (!(rate > 0)) return {};
+    return {2 / rate, rate_t >= rate_r ? "water drag" : "rotational water drag"};
   }
   [[nodiscard]] S potential(const BodyState<S>&) const { return 0; }
 };

@@ -41,9 +41,12 @@ inline constexpr std::size_t header_bytes = 32;
 /// Largest file the reader accepts (a guard against reading a wrong, huge file into memory).
 inline constexpr std::uint64_t max_file_bytes = std::uint64_t{1} << 36;  // 64 GiB
 
-/// FNV-1a, 64 bit (the same hash as Simulation::state_hash).
+/// The FNV-1a 64 offset basis (Fowler, Noll, Vo): "" hashes to it, "a" to 0xaf63dc4c8601ec8c.
+inline constexpr std::uint64_t fnv1a_basis = 14695981039346656037ull;
+/// FNV-1a, 64 bit. (Simulation::state_hash walks its fields the same way from another seed,
+/// 1469598103934665603, kept so that state hashes stay comparable with earlier results.)
 inline std::uint64_t fnv1a(const void* data, std::size_t n,
-                           std::uint64_t h = 1469598103934665603ull) noexcept {
+                           std::uint64_t h = fnv1a_basis) noexcept {
   const auto* c = static_cast<const unsigned char*>(data);
   for (std::size_t k = 0; k < n; ++k) h = (h ^ c[k]) * 1099511628211ull;
   return h;
@@ -220,9 +223,15 @@ class Section {
   }
   [[noreturn]] void fail(std::string_view what, const std::string& expected,
                          const std::string& found) const {
+    // what a file holds (a name, a configuration value) is shown printable, on one line
+    auto printable = [](std::string_view t) {
+      std::string r;
+      for (char c : t) r += (static_cast<unsigned char>(c) >= 32 && c != 127) ? c : '?';
+      return r;
+    };
     throw FormatError("checkpoint " + std::string(source_) + ": section '" + tag_ + "' at offset " +
-                      std::to_string(offset_ + 12 + pos_) + ": " + std::string(what) +
-                      ": expected " + expected + ", found " + found);
+                      std::to_string(offset_ + 12 + pos_) + ": " + printable(what) + ": expected " +
+                      printable(expected) + ", found " + printable(found));
   }
 
  private:

@@ -34,6 +34,7 @@ class CsvWriter {
       buf_ << cols_[k].name << " [" << cols_[k].unit << ']';
     }
     buf_ << '\n';
+    header_bytes_ = buf_.str().size();
     buf_.precision(std::numeric_limits<double>::max_digits10);
   }
   CsvWriter(const CsvWriter&) = delete;
@@ -63,13 +64,20 @@ class CsvWriter {
     flush();
   }
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
+  /// The rows so far as text (no header): what a restarted run appends with append_rows() to
+  /// go on with the same file, byte for byte.
+  [[nodiscard]] std::string body() const { return buf_.str().substr(header_bytes_); }
+  void append_rows(const std::string& body, std::size_t rows) {
+    buf_ << body;
+    rows_ += rows;
+  }
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
   std::filesystem::path path_;
   std::vector<Column> cols_;
   std::ostringstream buf_;
-  std::size_t rows_ = 0;
+  std::size_t rows_ = 0, header_bytes_ = 0;
   bool closed_ = false;
 };
 

@@ -3,7 +3,7 @@
 // (id, radius, velocity, intact bonds, broken fraction) and one bond frame (lines, intact flag)
 // go to <dir>/vtk/particles_<step>.vtp and <dir>/vtk/bonds_<step>.vtp, listed in
 // <dir>/particles.pvd and <dir>/bonds.pvd. Frames are named by step, so a restarted run writes
-// new files; the collections of a resumed series keep the earlier run's frames up to the
+// new files; the collections of a resumed series keep the earlier run's frames before the
 // restart time. Every file is written atomically.
 #include <cstdint>
 #include <cstdio>

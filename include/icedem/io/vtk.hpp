@@ -158,7 +158,8 @@ class PvdCollection {
  public:
   explicit PvdCollection(std::filesystem::path path) : path_(std::move(path)) {}
   /// The collection at path as a restarted run continues it: the entries an earlier run wrote
-  /// up to time t_max are kept (later ones belong to the part of the run being redone).
+  /// before time t_max are kept (the restarted run writes the frame at t_max again, and later
+  /// ones belong to the part of the run being redone).
   static PvdCollection resume(std::filesystem::path path, double t_max) {
     PvdCollection c(std::move(path));
     std::ifstream in(c.path_);
@@ -169,10 +170,11 @@ class PvdCollection {
       char* end = nullptr;
       const double time = std::strtod(line.c_str() + t + 10, &end);
       const auto fe = line.find('"', f + 6);
-      if (fe == std::string::npos || !(time <= t_max)) continue;
+      if (fe == std::string::npos || !(time < t_max)) continue;
       const int part = p == std::string::npos ? 0 : std::atoi(line.c_str() + p + 6);
       c.entries_.push_back({time, line.substr(f + 6, fe - f - 6), part});
     }
+    if (in.is_open()) c.write();  // the dropped entries leave the file at once
     return c;
   }
   void add(double time, const std::string& file, int part = 0) {

@@ -82,10 +82,37 @@ inline long count_along(double L, double d, double step, double offset = 0.0) {
 }
 }  // namespace detail
 
+/// An upper bound on the number of lattice sites box(spec) makes, computed without making them
+/// (in double: any size; a program checks it against its memory before it builds a scene).
+inline double site_bound(const BoxSpec& spec) {
+  const double d = spec.diameter;
+  auto along = [&](double L, double step) {
+    const double avail = L - d;
+    return avail < -1e-12 * d ? 0.0 : std::floor(avail / step + 1e-9) + 1;
+  };
+  const Vec3<double> L = spec.size;
+  switch (spec.lattice) {
+    case Lattice::simple_cubic:
+      return along(L[0], d) * along(L[1], d) * along(L[2], d);
+    case Lattice::fcc: {
+      const double h = 0.5 * std::sqrt(2.0) * d;
+      return std::ceil(0.5 * along(L[0], h) * along(L[1], h) * along(L[2], h)) + 1;
+    }
+    default:  // hcp: rows at d, row pitch d sqrt(3)/2, layers d sqrt(2/3)
+      return (along(L[0], d) + 1) * (along(L[1], d * std::sqrt(3.0) / 2) + 1) *
+             along(L[2], d * std::sqrt(2.0 / 3.0));
+  }
+}
+
+/// The most sites a packing may hold: particle indices are 32-bit.
+inline constexpr double max_sites = 2.0e9;
+
 /// Lattice sites inside the box (before jitter and scatter).
 template <class S = double>
 Packing<S> box(const BoxSpec& spec) {
   spec.validate();
+  require(site_bound(spec) <= max_sites, "box sites", site_bound(spec),
+          "<= 2e9 (particle indices are 32-bit): a smaller box or larger spheres");
   const double d = spec.diameter, r = 0.5 * d;
   const Vec3<double> L = spec.size;
   std::vector<Vec3<double>> pts;

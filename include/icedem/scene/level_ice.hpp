@@ -16,8 +16,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
+#include <string>
 #include <utility>
 
 #include "../analysis/ice_load.hpp"
@@ -166,6 +168,9 @@ inline IsoNumbers iso_numbers(const LevelIce& s, const ConeGeometry& cone, doubl
   in.rho_w = s.rho_w;
   in.h_r = s.h;  // ride-up thickness = the level ice thickness (narrow cone: no rubble pile)
   in.e = 0.0;
+  // the rubble terms are off, so the rubble slope angle enters only the input check (theta <=
+  // alpha): keep the default 40 deg where the cone allows it
+  in.theta = std::min(in.theta, cone.alpha_deg);
   iso::CroasdaleOptions co;
   co.pushing = false;
   co.lifting = false;
@@ -178,29 +183,42 @@ inline std::int64_t sample_interval(double dt, std::int64_t requested) {
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(1e-3 / dt)));
 }
 
-/// What run_recorded measured.
+/// What run_recorded measured. vmax and energy_start span the whole run: a checkpoint carries
+/// them (state() / restore()) so that a restarted run reports what an uninterrupted one would.
 struct RunResult {
-  double wall_s = 0;
-  double vmax = 0;  ///< fastest free particle at the samples [m/s]
+  double wall_s = 0;  ///< of this process's part of the run
+  double vmax = 0;    ///< fastest free particle at the samples [m/s]
   double energy_balance_error = 0;
   EnergyLedger energy_start, energy_end;  ///< the ledger before the first and after the last step
+  [[nodiscard]] std::string state() const {
+    std::string b(sizeof vmax + sizeof energy_start, '\0');
+    std::memcpy(b.data(), &vmax, sizeof vmax);
+    std::memcpy(b.data() + sizeof vmax, &energy_start, sizeof energy_start);
+    return b;
+  }
+  void restore(const std::string& b) {
+    if (b.size() != sizeof vmax + sizeof energy_start)
+      throw InputError("run record: " + std::to_string(b.size()) + " bytes, expected " +
+                       std::to_string(sizeof vmax + sizeof energy_start));
+    std::memcpy(&vmax, b.data(), sizeof vmax);
+    std::memcpy(&energy_start, b.data() + sizeof vmax, sizeof energy_start);
+  }
 };
 
-/// The time loop up to step `steps` (a restored simulation goes on from the step it holds):
-/// steps of dt, loads accumulated every step and sampled every `every` steps, frames when the
-/// series is given, progress(sim) after every step (print from it as you like).
+/// The time loop up to step `steps`: steps of dt, loads accumulated every step and sampled
+/// every `every` steps, frames when the series is given, progress(sim) after every step. A run
+/// restored from a checkpoint (resumed: r and rec restored from its payload) first completes
+/// the step the checkpoint was written in (the checkpoint is taken inside the step, before the
+/// records of it), then goes on: the records, the frames and r come out as an uninterrupted
+/// run's.
 template <class Sim, class Progress>
-RunResult run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
-                       load::LoadRecorder& rec, io::FrameSeries<Sim>* frames, Progress&& progress) {
-  RunResult r;
+void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
+                  load::LoadRecorder& rec, io::FrameSeries<Sim>* frames, Progress&& progress,
+                  RunResult& r, bool resumed = false) {
   // a simulation restored from a checkpoint is initialized already and goes on from the step
   // it holds: initializing it again would rebuild its neighbour lists
   if (!sim.initialized()) sim.initialize();
-  r.energy_start = sim.energy();
-  const double e0_total = r.energy_start.total();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (std::int64_t st = sim.steps() + 1; st <= steps; ++st) {
-    sim.step(dt);
+  auto after_step = [&](std::int64_t st) {
     rec.accumulate(sim);
     if (st % every == 0) {
       rec.sample(sim);
@@ -211,6 +229,18 @@ RunResult run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t eve
           r.vmax = std::max(r.vmax, p.v.col(i).norm());
     }
     if (frames) frames->maybe(sim);
+  };
+  if (resumed) {
+    after_step(sim.steps());
+  } else {
+    r.vmax = 0;
+    r.energy_start = sim.energy();
+  }
+  const double e0_total = r.energy_start.total();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t st = sim.steps() + 1; st <= steps; ++st) {
+    sim.step(dt);
+    after_step(st);
     progress(sim);
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -219,7 +249,6 @@ RunResult run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t eve
   r.energy_end = e;
   const double turnover = e.dissipated() + std::abs(e.work_in());
   r.energy_balance_error = turnover > 0 ? std::abs(e.total() - e0_total) / turnover : 0.0;
-  return r;
 }
 
 }  // namespace icedem::scene

@@ -44,7 +44,7 @@ class ThreePointBending {
     const double L = b.span, d = m.diameter;
     ex_ = extents(sim_.particles());
     if (!(ex_.hi.x() >= 0.5 * L + 0.25 * d && -ex_.lo.x() >= 0.5 * L + 0.25 * d))
-      throw InputError("overhang " + fmt(b.overhang) +
+      throw InputError("overhang = " + fmt(b.overhang) +
                        " m: the beam must reach past the supports (at least half a particle "
                        "diameter, " +
                        fmt(0.5 * d) + " m)");
@@ -113,11 +113,12 @@ class ThreePointBending {
   /// Whether a column of spheres sits over each support (else the beam pivots on the inner
   /// columns and the effective span shortens by up to one diameter).
   [[nodiscard]] bool supports_under_spheres() const { return supports_under_spheres_; }
-  /// Steps to max_deflection (plus half the ramp) at dt.
+  /// Steps to max_deflection (plus half the ramp) at dt; InputError beyond 1e9 steps.
   [[nodiscard]] std::int64_t max_steps(double dt) const {
-    return static_cast<std::int64_t>(
-               std::ceil((spec_.max_deflection / spec_.speed + 0.5 * spec_.ramp_time) / dt)) +
-           1;
+    const double n = std::ceil((spec_.max_deflection / spec_.speed + 0.5 * spec_.ramp_time) / dt);
+    require(n <= 1e9, "bending test steps (max deflection / loading speed + ramp / 2) / dt", n,
+            "<= 1e9");
+    return static_cast<std::int64_t>(n) + 1;
   }
 
   /// One step of dt with the ramped roller speed; the sample is recorded. Returns whether the
@@ -126,6 +127,12 @@ class ThreePointBending {
     sim_.structure(ip_).velocity = Vec3<S>(
         0, 0, static_cast<S>(-spec_.speed * ramp_factor(sim_.time() + 0.5 * dt, spec_.ramp_time)));
     sim_.step(static_cast<S>(dt));
+    return record();
+  }
+  /// Records the sample of the state now (what step() does after stepping; a run restored from
+  /// a checkpoint taken inside a step records that step with it). Returns whether the load has
+  /// dropped past the peak.
+  bool record() {
     const auto u = -static_cast<double>(sim_.structure(ip_).displacement.z());
     const auto F = static_cast<double>(sim_.structure(ip_).force.z());
     const auto R =
@@ -158,6 +165,13 @@ class ThreePointBending {
            (L * L * L / (48 * second_moment()) + L * (1 + spec_.poisson_ratio) / (2 * kappa_s * A));
   }
   [[nodiscard]] std::size_t load_roller() const { return ip_; }
+  /// The history as bytes (a checkpoint's payload) and back.
+  [[nodiscard]] std::string history() const {
+    return write_history({&travel, &deflection, &force, &support}, peak, ipeak);
+  }
+  void restore_history(const std::string& b) {
+    read_history(b, {&travel, &deflection, &force, &support}, peak, ipeak);
+  }
 
  private:
   static std::string fmt(double v) { return icedem::detail::fmt_value(v); }

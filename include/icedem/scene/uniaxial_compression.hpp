@@ -54,11 +54,13 @@ class UniaxialCompression {
   [[nodiscard]] double height() const { return ex_.size().z(); }
   [[nodiscard]] std::size_t top_platen() const { return it_; }
   [[nodiscard]] std::size_t bottom_platen() const { return ib_; }
-  /// Steps to max_strain (plus half the ramp) at dt.
+  /// Steps to max_strain (plus half the ramp) at dt; InputError beyond 1e9 steps.
   [[nodiscard]] std::int64_t max_steps(double dt) const {
-    return static_cast<std::int64_t>(std::ceil(
-               (spec_.max_strain * height() / spec_.speed + 0.5 * spec_.ramp_time) / dt)) +
-           1;
+    const double n =
+        std::ceil((spec_.max_strain * height() / spec_.speed + 0.5 * spec_.ramp_time) / dt);
+    require(n <= 1e9, "compression test steps (max strain height / loading speed + ramp / 2) / dt",
+            n, "<= 1e9");
+    return static_cast<std::int64_t>(n) + 1;
   }
 
   /// One step with the ramped platen speed; the sample is recorded. Returns whether the stress
@@ -67,6 +69,12 @@ class UniaxialCompression {
     sim_.structure(it_).velocity =
         Vec3<double>(0, 0, -spec_.speed * ramp_factor(sim_.time() + 0.5 * dt, spec_.ramp_time));
     sim_.step(dt);
+    return record();
+  }
+  /// Records the sample of the state now (what step() does after stepping; a run restored from
+  /// a checkpoint taken inside a step records that step with it). Returns whether the stress
+  /// has dropped past the peak.
+  bool record() {
     const auto& top_s = sim_.structure(it_);
     const double u = -top_s.displacement.z();
     const double e = u / height();
@@ -75,7 +83,7 @@ class UniaxialCompression {
     strain.push_back(e);
     specimen_strain.push_back(ge);
     stress.push_back(sig);
-    broken.push_back(sim_.cracks().size());
+    broken.push_back(static_cast<double>(sim_.cracks().size()));
     if (sig > peak) peak = sig, ipeak = stress.size() - 1;
     return peak > 0 && sim_.cracks().size() > 0 && e > strain[ipeak] &&
            sig < spec_.stop_fraction * peak;
@@ -83,11 +91,18 @@ class UniaxialCompression {
 
   // the history, one sample per step
   std::vector<double> strain, specimen_strain, stress;
-  std::vector<std::size_t> broken;
+  std::vector<double> broken;  ///< bonds broken at each sample
   double peak = 0;
   std::size_t ipeak = 0;
 
   [[nodiscard]] LineFit modulus() const { return rising_fit(strain, stress, ipeak); }
+  /// The history as bytes (a checkpoint's payload) and back.
+  [[nodiscard]] std::string history() const {
+    return write_history({&strain, &specimen_strain, &stress, &broken}, peak, ipeak);
+  }
+  void restore_history(const std::string& b) {
+    read_history(b, {&strain, &specimen_strain, &stress, &broken}, peak, ipeak);
+  }
   [[nodiscard]] LineFit specimen_modulus() const {
     return rising_fit(specimen_strain, stress, ipeak);
   }

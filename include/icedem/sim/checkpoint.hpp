@@ -40,6 +40,7 @@ struct CheckpointIO {
     w.value<std::uint8_t>(Sim::contacts_on);
     w.string(Sim::integrator_name());
     w.string(s.opt_.configuration);
+    w.string(s.opt_.checkpoint_payload ? s.opt_.checkpoint_payload() : std::string());
     w.value(s.time_);
     w.value(s.step_);
     w.value(s.rebuilds_);
@@ -114,7 +115,7 @@ struct CheckpointIO {
   static void read(Sim& s, std::string bytes, const std::string& source) {
     using S = typename Sim::scalar;
     io::ckpt::Reader rd(std::move(bytes), source, static_cast<std::uint32_t>(sizeof(S)));
-    const Meta m = read_meta<Sim>(rd, s.opt_.configuration);
+    Meta m = read_meta<Sim>(rd, s.opt_.configuration);
     ParticleStore<S> np = read_particles<S>(rd);
     const auto n = static_cast<std::size_t>(np.size());
     typename Sim::bond_type::store_type nb = read_bonds<Sim>(rd, n);
@@ -137,6 +138,7 @@ struct CheckpointIO {
     s.time_ = m.time, s.step_ = m.step, s.rebuilds_ = m.rebuilds;
     s.initialized_ = m.initialized, s.need_rebuild_ = m.need_rebuild;
     s.ledger_ = m.ledger;
+    s.restored_payload_ = std::move(m.payload);
     s.x_build_ = std::move(nbrs.x_build);
     auto& c = s.contacts_;
     c.active = m.contacts;
@@ -195,6 +197,7 @@ struct CheckpointIO {
     const std::string conf = m.string("configuration", 1u << 20);
     check_configuration(m, configuration, conf);
     Meta r;
+    r.payload = m.string("payload", std::numeric_limits<std::uint64_t>::max());
     r.time = m.value<double>("time");
     r.step = m.value<std::int64_t>("step count");
     r.rebuilds = m.value<std::int64_t>("rebuild count");

@@ -2,6 +2,7 @@
 // Run-time options of a simulation: the numerics (the policies carry the physics).
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "../core/error.hpp"
@@ -14,8 +15,11 @@ struct SimulationOptions {
   double timestep_safety = 1.0;  ///< fraction of the guard's limit a step may reach
   int contact_coordination = 6;  ///< contacts per sphere the guard assumes for unbonded contact
   double skin = -1;              ///< Verlet skin [m]; < 0: 0.2 r_max; 0: rebuild every step
-  bool track_energy = false;     ///< keep the energy ledger's running sums (costs a little)
-  bool check_finite = true;      ///< non-finite watchdog after every step
+  /// The particle speed the guard must cover for speed-dependent loads (drag) [m/s]; it takes
+  /// the larger of this and the fastest particle now.
+  double guard_speed = 0;
+  bool track_energy = false;  ///< keep the energy ledger's running sums (costs a little)
+  bool check_finite = true;   ///< non-finite watchdog after every step
   /// Write a checkpoint every this many steps (0: never) to checkpoint_path, atomically, after
   /// the step has passed the watchdog: the file on disk is always the last good state.
   std::int64_t checkpoint_every = 0;
@@ -25,6 +29,10 @@ struct SimulationOptions {
   /// configuration differs from this one is refused, naming the first key that differs. Empty:
   /// no check (a program that builds the scene from code alone).
   std::string configuration;
+  /// The program's own state to carry across a restart (e.g. the history its results are
+  /// computed from), written into every checkpoint; after a restore, Simulation::
+  /// restored_payload() holds what the checkpoint carried. Empty: none.
+  std::function<std::string()> checkpoint_payload;
   void validate() const {
     require(checkpoint_every >= 0, "checkpoint_every", static_cast<double>(checkpoint_every),
             ">= 0");
@@ -36,6 +44,7 @@ struct SimulationOptions {
     require(contact_coordination >= 1 && contact_coordination <= 64, "contact_coordination",
             contact_coordination, "in [1, 64]");
     require(!std::isnan(skin) && std::isfinite(skin), "skin", skin, "finite");
+    require(std::isfinite(guard_speed) && guard_speed >= 0, "guard_speed", guard_speed, ">= 0");
   }
 };
 

@@ -131,22 +131,11 @@ class Simulation {
   /// Bonds particles i and j at their current distance (reference length L0).
   /// Refuses self bonds, duplicates, indices out of range and pairs that do not touch within the
   /// bond gap tolerance.
-  index_t add_bond(index_t i, index_t j) {
-    static_assert(bonded, "add_bond needs a bond model (e.g. ParallelBond)");
-    bonds_.add_unsorted(i, j, p_.size());
-    if (bonds_.finish(bond_, p_)) invalidate();
-    return bonds_.size() - 1;
-  }
+  index_t add_bond(index_t i, index_t j) requires bonded;
   /// Bonds many pairs at once (faster than add_bond for large sets: one sort, one check).
-  void add_bonds(const std::vector<std::pair<index_t, index_t>>& pairs) {
-    static_assert(bonded, "add_bonds needs a bond model (e.g. ParallelBond)");
-    bonds_.reserve(bonds_.store.a.size() + pairs.size());
-    for (const auto& [i, j] : pairs) bonds_.add_unsorted(i, j, p_.size());
-    if (bonds_.finish(bond_, p_)) invalidate();
-  }
+  void add_bonds(const std::vector<std::pair<index_t, index_t>>& pairs) requires bonded;
   /// Bonds every touching pair (centre distance <= (r_i + r_j)(1 + gap tolerance)).
-  index_t bond_touching() {
-    static_assert(bonded, "bond_touching needs a bond model (e.g. ParallelBond)");
+  index_t bond_touching() requires bonded {
     auto pairs = pack::bonded_pairs(p_.x, p_.radius, bond_.creation().gap_tolerance);
     add_bonds(pairs);
     return static_cast<index_t>(pairs.size());
@@ -178,63 +167,13 @@ class Simulation {
 
   // ---------------------------------------------------------------- time-step guard
   /// The critical time step of the current configuration and the mode that limits it.
-  [[nodiscard]] TimestepLimit timestep_limit() {
-    prepare_topology();
-    const Contact* c = nullptr;
-    if constexpr (contacts_on) c = &contact_;
-    return detail::timestep_limit(p_, bond_, bonds_, c, structures_.list,
-                                  opt_.contact_coordination);
-  }
+  [[nodiscard]] TimestepLimit timestep_limit();
   /// Throws SimulationError when dt exceeds safety * dt_crit (unless the check is off).
-  void check_timestep(S dt) {
-    require_positive("time step", static_cast<double>(dt));
-    if (!opt_.check_timestep) return;
-    if (guard_dt_ == static_cast<double>(dt)) return;
-    const TimestepLimit lim = timestep_limit();
-    const double allowed = opt_.timestep_safety * lim.dt_crit;
-    if (static_cast<double>(dt) > allowed) {
-      std::ostringstream os;
-      os.precision(4);
-      os << "time step " << static_cast<double>(dt) << " s exceeds the stable limit " << lim.dt_crit
-         << " s";
-      if (opt_.timestep_safety != 1.0) os << " x safety " << opt_.timestep_safety;
-      os << " (limiting mode: " << lim.mode << ", particle id " << lim.particle
-         << "); reduce the step or set options().check_timestep = false to override";
-      throw SimulationError(os.str());
-    }
-    guard_dt_ = static_cast<double>(dt);
-  }
+  void check_timestep(S dt);
 
   // ---------------------------------------------------------------- stepping
   /// Advances one step of size dt [s]: the stages of the header comment, in order.
-  void step(S dt) {
-    check_timestep(dt);
-    if (!initialized_) initialize();
-    constexpr bool sync = Integrator::synchronous_velocity;
-    if constexpr (!sync) {
-      if (step_ == 0) {  // staggered schemes start with a half kick on the loads at x_0
-        const auto r0 = integrator_.start(p_, dt, damping_);
-        structures_.move(dt);
-        ledger_.dissipated_damping -= r0.damping_work;
-        if (opt_.track_energy) boundary_work(dt, 1.0);
-        end_of_step(dt);
-        return;
-      }
-    }
-    // work of the boundaries by the trapezoidal rule (old and new loads) for velocity Verlet;
-    // the leapfrog drift follows the new loads, so it takes them alone
-    if (opt_.track_energy && sync) boundary_work(dt, 0.5);
-    const auto r1 = integrator_.before_forces(p_, dt, damping_);  // 1. integrate, first part
-    if constexpr (sync) structures_.move(dt);
-    update_broadphase();  // 2. topology / broadphase
-    compute_loads(dt);    // 3. bond, contact, structure and body-force stages
-    if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
-    commit_breaks();                                             // 4. breakage
-    const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
-    if constexpr (!sync) structures_.move(dt);
-    ledger_.dissipated_damping -= r1.damping_work + r2.damping_work;
-    end_of_step(dt);  // 6. watchdog, checkpoint
-  }
+  void step(S dt);
 
   /// Runs n steps, calling observe(*this) after each (return false from a bool observer to stop).
   template <class F>
@@ -255,33 +194,16 @@ class Simulation {
   /// Loads of the current configuration without advancing (dt = 0: no incremental change).
   /// True once initialize() ran (or a checkpoint restored an initialized state).
   [[nodiscard]] bool initialized() const { return initialized_; }
-  void initialize() {
-    prepare_topology();
-    update_broadphase(true);
-    compute_loads(S(0));
-    initialized_ = true;
-  }
+  void initialize();
 
   // ---------------------------------------------------------------- results
   /// Energy ledger with the state functions evaluated now.
-  [[nodiscard]] EnergyLedger energy() const {
-    EnergyLedger e = ledger_;
-    double kt = 0, kr = 0, pot = 0;
-    for (index_t i = 0; i < p_.size(); ++i) {
-      kt += 0.5 * static_cast<double>(p_.mass[i] * p_.v.col(i).squaredNorm());
-      kr += 0.5 * static_cast<double>(p_.inertia(i) * p_.omega.col(i).squaredNorm());
-      pot += static_cast<double>(body_.potential(detail::body_state(p_, i)));
-    }
-    e.kinetic_translational = kt;
-    e.kinetic_rotational = kr;
-    e.potential = pot;
-    e.contact_elastic = contacts_.elastic + structures_.elastic;
-    if constexpr (bonded) e.bond_elastic = bonds_.energy(bond_);
-    return e;
-  }
+  [[nodiscard]] EnergyLedger energy() const;
 
-  /// FNV-1a hash of the dynamic state: the state fields of the particle store (positions,
+  /// FNV-1a-walk hash of the dynamic state: the state fields of the particle store (positions,
   /// velocities, spins) and of the bond store (loads and intact flags), in field-list order.
+  /// The seed is 1469598103934665603, not the FNV offset basis (a slip of the first version,
+  /// kept so that every state hash quoted in the docs stays comparable).
   [[nodiscard]] std::uint64_t state_hash() const {
     const std::uint64_t h = field::hash(p_, 1469598103934665603ull);
     if constexpr (bonded) return field::hash(bonds_.store, h);
@@ -296,7 +218,7 @@ class Simulation {
   /// configuration (policies, their parameters, the structures' shapes and laws, the options)
   /// is code, not data: the restart builds the same Simulation and then loads the state into
   /// it; options().configuration, when set, is stored and must match on restart.
-  [[nodiscard]] std::string checkpoint_bytes() const { return detail::CheckpointIO::write(*this); }
+  [[nodiscard]] std::string checkpoint_bytes() const;
   /// Writes checkpoint_bytes() to path atomically (a temporary file renamed over the target:
   /// the previous checkpoint survives until the new one is complete).
   void save_checkpoint(const std::filesystem::path& path) const {
@@ -310,9 +232,10 @@ class Simulation {
     restore_checkpoint(io::ckpt::read_file(path), path.string());
   }
   /// load_checkpoint from bytes in memory; `source` names them in error messages.
-  void restore_checkpoint(std::string bytes, const std::string& source = "<memory>") {
-    detail::CheckpointIO::read(*this, std::move(bytes), source);
-  }
+  void restore_checkpoint(std::string bytes, const std::string& source = "<memory>");
+  /// What the last restored checkpoint carried of the program's own state
+  /// (SimulationOptions::checkpoint_payload); empty before any restore.
+  [[nodiscard]] const std::string& restored_payload() const noexcept { return restored_payload_; }
 
  private:
   friend struct detail::CheckpointIO;
@@ -461,10 +384,140 @@ class Simulation {
   CrackLog cracks_;
   EnergyLedger ledger_;
   Mat3X<S> x_build_, vpred_;  ///< positions at the last rebuild; predicted end-of-step velocity
+  std::string restored_payload_;
   S skin_ = 0;
   double time_ = 0, guard_dt_ = -1;
   std::int64_t step_ = 0, rebuilds_ = 0, last_checkpoint_step_ = -1;
   bool dirty_ = true, need_rebuild_ = true, initialized_ = false;
 };
 
+// ---------------------------------------------------------------- out-of-line members
+// The entry points that pull in the stages are defined outside the class: they are not inline,
+// so a build may compile a configuration once (an explicit instantiation, e.g. the in-tree
+// programs' icedem_instances library) and let other translation units refer to it.
+#define ICEDEM_SIMULATION_TEMPLATE                                                           \
+  template <class S, class Contact, class Bond, class Broadphase, class Body, class Damping, \
+            class Integrator>                                                                \
+  requires ContactLaw<Contact, S> && BondPolicy<Bond> && BroadphaseFor<Broadphase, S> &&     \
+      BodyForcePolicy<Body, S> && DampingPolicy<Damping, S> && IntegratorFor<Integrator, S>
+#define ICEDEM_SIMULATION Simulation<S, Contact, Bond, Broadphase, Body, Damping, Integrator>
+
+ICEDEM_SIMULATION_TEMPLATE
+index_t ICEDEM_SIMULATION::add_bond(index_t i, index_t j) requires bonded {
+  bonds_.add_unsorted(i, j, p_.size());
+  if (bonds_.finish(bond_, p_)) invalidate();
+  return bonds_.size() - 1;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::add_bonds(
+    const std::vector<std::pair<index_t, index_t>>& pairs) requires bonded {
+  bonds_.reserve(bonds_.store.a.size() + pairs.size());
+  for (const auto& [i, j] : pairs) bonds_.add_unsorted(i, j, p_.size());
+  if (bonds_.finish(bond_, p_)) invalidate();
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+TimestepLimit ICEDEM_SIMULATION::timestep_limit() {
+  prepare_topology();
+  const Contact* c = nullptr;
+  if constexpr (contacts_on) c = &contact_;
+  return detail::timestep_limit(p_, bond_, bonds_, c, structures_.list, opt_.contact_coordination,
+                                body_, opt_.guard_speed);
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::check_timestep(S dt) {
+  require_positive("time step", static_cast<double>(dt));
+  if (!opt_.check_timestep) return;
+  if (guard_dt_ == static_cast<double>(dt)) return;
+  const TimestepLimit lim = timestep_limit();
+  const double allowed = opt_.timestep_safety * lim.dt_crit;
+  if (static_cast<double>(dt) > allowed) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "time step " << static_cast<double>(dt) << " s exceeds the stable limit " << lim.dt_crit
+       << " s";
+    if (opt_.timestep_safety != 1.0) os << " x safety " << opt_.timestep_safety;
+    os << " (limiting mode: " << lim.mode << ", particle id " << lim.particle
+       << "); reduce the step or set options().check_timestep = false to override";
+    throw SimulationError(os.str());
+  }
+  guard_dt_ = static_cast<double>(dt);
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::step(S dt) {
+  check_timestep(dt);
+  if (!initialized_) initialize();
+  constexpr bool sync = Integrator::synchronous_velocity;
+  if constexpr (!sync) {
+    if (step_ == 0) {  // staggered schemes start with a half kick on the loads at x_0
+      const auto r0 = integrator_.start(p_, dt, damping_);
+      structures_.move(dt);
+      ledger_.dissipated_damping -= r0.damping_work;
+      if (opt_.track_energy) boundary_work(dt, 1.0);
+      end_of_step(dt);
+      return;
+    }
+  }
+  // work of the boundaries by the trapezoidal rule (old and new loads) for velocity Verlet;
+  // the leapfrog drift follows the new loads, so it takes them alone
+  if (opt_.track_energy && sync) boundary_work(dt, 0.5);
+  const auto r1 = integrator_.before_forces(p_, dt, damping_);  // 1. integrate, first part
+  if constexpr (sync) structures_.move(dt);
+  update_broadphase();  // 2. topology / broadphase
+  compute_loads(dt);    // 3. bond, contact, structure and body-force stages
+  if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
+  commit_breaks();                                             // 4. breakage
+  const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
+  if constexpr (!sync) structures_.move(dt);
+  ledger_.dissipated_damping -= r1.damping_work + r2.damping_work;
+  end_of_step(dt);  // 6. watchdog, checkpoint
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::initialize() {
+  prepare_topology();
+  update_broadphase(true);
+  compute_loads(S(0));
+  initialized_ = true;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+EnergyLedger ICEDEM_SIMULATION::energy() const {
+  EnergyLedger e = ledger_;
+  double kt = 0, kr = 0, pot = 0;
+  for (index_t i = 0; i < p_.size(); ++i) {
+    kt += 0.5 * static_cast<double>(p_.mass[i] * p_.v.col(i).squaredNorm());
+    kr += 0.5 * static_cast<double>(p_.inertia(i) * p_.omega.col(i).squaredNorm());
+    pot += static_cast<double>(body_.potential(detail::body_state(p_, i)));
+  }
+  e.kinetic_translational = kt;
+  e.kinetic_rotational = kr;
+  e.potential = pot;
+  e.contact_elastic = contacts_.elastic + structures_.elastic;
+  if constexpr (bonded) e.bond_elastic = bonds_.energy(bond_);
+  return e;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+std::string ICEDEM_SIMULATION::checkpoint_bytes() const {
+  return detail::CheckpointIO::write(*this);
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::restore_checkpoint(std::string bytes, const std::string& source) {
+  detail::CheckpointIO::read(*this, std::move(bytes), source);
+}
+
+#undef ICEDEM_SIMULATION
+#undef ICEDEM_SIMULATION_TEMPLATE
+
 }  // namespace icedem
+
+// A build that compiles shared configurations once names their explicit-instantiation
+// declarations here (the in-tree programs: examples/common/instances/instances.hpp).
+#ifdef ICEDEM_EXTERN_INSTANCES_HEADER
+#include ICEDEM_EXTERN_INSTANCES_HEADER
+#endif

@@ -12,6 +12,7 @@
 #include "../core/parallel.hpp"
 #include "../geometry/structure.hpp"
 #include "../particles/particle_store.hpp"
+#include "detail/body_stage.hpp"
 #include "detail/bond_stage.hpp"
 #include "timestep.hpp"
 
@@ -93,12 +94,14 @@ template <class S>
 }
 
 /// The critical step of the configuration and the mode that limits it. contact is the
-/// sphere-sphere law, or nullptr when the scene has no sphere-sphere contacts.
-template <class S, class Bond, class Contact>
+/// sphere-sphere law, or nullptr when the scene has no sphere-sphere contacts; body forces that
+/// limit the step (buoyancy, drag: critical_step) are evaluated on every free particle at
+/// guard_speed or its own speed, whichever is larger.
+template <class S, class Bond, class Contact, class Body>
 [[nodiscard]] TimestepLimit timestep_limit(const ParticleStore<S>& p, const Bond& model,
                                            const BondStage<S, Bond>& bonds, const Contact* contact,
                                            const std::vector<Structure<S>>& structures,
-                                           int coordination) {
+                                           int coordination, const Body& body, double guard_speed) {
   TimestepLimit best;
   const index_t n = p.size();
   if constexpr (Bond::has_bonds) {
@@ -134,6 +137,14 @@ template <class S, class Bond, class Contact>
       if (dt < best.dt_crit)
         best = {dt, ks > kn ? "contact tangential" : "contact normal",
                 p.id[static_cast<std::size_t>(arg)]};
+    }
+  }
+  if constexpr (requires { body.critical_step(body_state(p, 0), 0.0); }) {
+    for (index_t i = 0; i < n; ++i) {
+      if (p.motion[static_cast<std::size_t>(i)] != Motion::free) continue;
+      const double speed = std::max(guard_speed, static_cast<double>(p.v.col(i).norm()));
+      const BodyLimit l = body.critical_step(body_state(p, i), speed);
+      if (l.dt < best.dt_crit) best = {l.dt, l.mode, p.id[static_cast<std::size_t>(i)]};
     }
   }
   for (const auto& s : structures) {

@@ -78,8 +78,8 @@ TEST_CASE("Hertz-Mindlin between spheres and a linear law on the structure, in o
     wall_steps += s.structure(0).contacts > 0;
   });
   // durations to a step each side (the counts are whole steps: 1/400 of the contact)
-  CHECK(pair_steps * dt == Approx(tc_hertz).epsilon(5e-3));
-  CHECK(wall_steps * dt == Approx(tc_wall).epsilon(5e-3));
+  CHECK(static_cast<double>(pair_steps) * dt == Approx(tc_hertz).epsilon(5e-3));
+  CHECK(static_cast<double>(wall_steps) * dt == Approx(tc_wall).epsilon(5e-3));
   // elastic: the pair exchanges its velocities, the third sphere comes back at -v (velocity
   // Verlet conserves a linear oscillator's energy to O((w dt)^2) = 6e-5 at 400 steps per contact)
   const auto& p = sim.particles();
@@ -111,6 +111,6 @@ TEST_CASE("a user-defined shape is a structure: a sphere bounces off a ball",
   // a scene without sphere-sphere contact still has its structures' contacts; the rebound and
   // the duration of a linear spring: v -> -v, t_c = pi sqrt(m / k), peak force v sqrt(k m)
   CHECK(sim.particles().v(0, 0) == Approx(-v).epsilon(1e-4));
-  CHECK(steps_in_contact * dt == Approx(tc).epsilon(5e-3));
+  CHECK(static_cast<double>(steps_in_contact) * dt == Approx(tc).epsilon(5e-3));
   CHECK(fmax == Approx(v * std::sqrt(kn * m)).epsilon(1e-3));
 }

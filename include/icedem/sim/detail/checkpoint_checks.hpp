@@ -28,6 +28,7 @@ struct Meta {
   index_t contacts = 0;
   bool initialized = false, need_rebuild = false;
   EnergyLedger ledger;
+  std::string payload;  ///< the program's own state (SimulationOptions::checkpoint_payload)
 };
 
 /// One structure's state as read.

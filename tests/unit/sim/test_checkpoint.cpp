@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../common/scenes.hpp"
+#include "../../common/scenes.hpp"
 
 using namespace icedem;
 using Catch::Matchers::Contains;
