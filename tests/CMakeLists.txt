@@ -43,13 +43,19 @@ icedem_target_sanitizers(icedem_catch_main)
 # an extra CTest include file that runs after the discovered-tests file.
 # (Catch2 2.x discovery runs POST_BUILD and has no DISCOVERY_TIMEOUT option.)
 # ---------------------------------------------------------------------------
+# Each registered test runs with --warn NoTests: a name that matches no test case fails instead
+# of passing with nothing run. Catch2 2.x's discovery splits its list of names as a CMake list,
+# so a test name with ';' or '[' / ']' would be cut or swallow its neighbours:
+# package.test_names_discoverable refuses such names.
 function(icedem_discover_tests tgt category)
   catch_discover_tests(${tgt}
     TEST_SPEC "~[slow]~[.]"
+    EXTRA_ARGS --warn NoTests
     TEST_LIST ${tgt}_FAST_TESTS)
   catch_discover_tests(${tgt}
     TEST_SPEC "[slow]"
     TEST_PREFIX "slow:"
+    EXTRA_ARGS --warn NoTests
     TEST_LIST ${tgt}_SLOW_TESTS)
   set(_labels_file "${CMAKE_CURRENT_BINARY_DIR}/${tgt}_labels.cmake")
   file(WRITE "${_labels_file}"
@@ -95,7 +101,12 @@ foreach(category IN ITEMS unit property regression)
                               <filesystem> <fstream> <sstream> <string> <vector>)
   endif()
   icedem_discover_tests(${tgt} ${category})
+  list(APPEND _icedem_test_exes "$<TARGET_FILE:${tgt}>")
 endforeach()
+add_test(NAME package.test_names_discoverable
+         COMMAND "${CMAKE_COMMAND}" "-DEXES=${_icedem_test_exes}"
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake")
+set_tests_properties(package.test_names_discoverable PROPERTIES LABELS "unit" TIMEOUT 120)
 
 # ---------------------------------------------------------------------------
 # Header self-containment: every public header must compile on its own.

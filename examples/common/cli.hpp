@@ -287,20 +287,11 @@ class Options {
     throw UsageError("--" + name + " = " + v + ": must be true or false");
   }
   [[nodiscard]] double num(const std::string& name) const {
-    const std::string v = str(name);
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(v, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used == 0 || used != v.size())
-      throw UsageError("--" + name + " = '" + v + "': not a number");
-    if (!std::isfinite(x)) throw UsageError("--" + name + " = " + v + ": must be finite");
-    const Range& r = get(name).range;
-    if (r.set() && !r.contains(x))
-      throw UsageError("--" + name + " = " + v + ": must be in " + r.str());
+    const double x = parsed<double>(
+        name, [](const std::string& v, std::size_t* used) { return std::stod(v, used); },
+        "a number");
+    if (!std::isfinite(x)) throw UsageError("--" + name + " = " + str(name) + ": must be finite");
+    check_range(name, x);
     return x;
   }
   [[nodiscard]] double positive(const std::string& name) const {
@@ -326,19 +317,11 @@ class Options {
     return x;
   }
   [[nodiscard]] long long integer(const std::string& name, long long lo, long long hi) const {
+    const long long x = parsed<long long>(
+        name, [](const std::string& v, std::size_t* used) { return std::stoll(v, used); },
+        "an integer");
+    check_range(name, static_cast<double>(x));
     const std::string v = str(name);
-    std::size_t used = 0;
-    long long x = 0;
-    try {
-      x = std::stoll(v, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used == 0 || used != v.size())
-      throw UsageError("--" + name + " = '" + v + "': not an integer");
-    const Range& r = get(name).range;
-    if (r.set() && !r.contains(static_cast<double>(x)))
-      throw UsageError("--" + name + " = " + v + ": must be in " + r.str());
     if (x < lo || x > hi)
       throw UsageError("--" + name + " = " + v + ": must be in [" + std::to_string(lo) + ", " +
                        std::to_string(hi) + "]");
@@ -373,6 +356,26 @@ class Options {
     bool from_file = false;
     Range range;
   };
+  // --name read whole by `read` (std::stod, std::stoll): text left over is refused
+  template <class T, class Read>
+  T parsed(const std::string& name, Read&& read, const char* kind) const {
+    const std::string v = str(name);
+    std::size_t used = 0;
+    T x{};
+    try {
+      x = read(v, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used == 0 || used != v.size())
+      throw UsageError("--" + name + " = '" + v + "': not " + kind);
+    return x;
+  }
+  void check_range(const std::string& name, double x) const {
+    const Range& r = get(name).range;
+    if (r.set() && !r.contains(x))
+      throw UsageError("--" + name + " = " + str(name) + ": must be in " + r.str());
+  }
   [[nodiscard]] const Opt& get(const std::string& name) const {
     auto it = opts_.find(name);
     if (it == opts_.end()) throw std::logic_error("option not declared: " + name);

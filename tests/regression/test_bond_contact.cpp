@@ -23,7 +23,7 @@ Sim pair_sim(bool keep_compression = false) {
 }
 }  // namespace
 
-TEST_CASE("a bonded pair has no contact force; once broken, the pair is an ordinary contact",
+TEST_CASE("a bonded pair has no contact force, once broken, the pair is an ordinary contact",
           "[regression][bond][contact]") {
   auto sim = pair_sim();
   sim.particles().set_fixed(0);
@@ -77,7 +77,7 @@ TEST_CASE("energy ledger across a break: driven work = strain energy released + 
 }
 
 TEST_CASE(
-    "viscous damping decays a free sphere's speed as exp(-c t); local damping removes a fraction",
+    "viscous damping decays a free sphere's speed as exp(-c t), local damping removes a fraction",
     "[regression][damping]") {
   ParticleStore<double> ps;
   ps.add({0, 0, 0}, R, rho);

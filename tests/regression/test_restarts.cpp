@@ -1,6 +1,7 @@
 // Restarts of every program that steps a simulation (cone_ice, multi_leg, uniaxial_compression,
 // three_point_bending, benchmark_plate; iso19906 evaluates formulas and quickstart is the
-// README's sketch: neither has a state to restart):
+// README's sketch: neither has a state to restart; quickstart is checked to print the same on 1
+// and 2 threads):
 // - a run restarted from a checkpoint reaches the same state hash as the uninterrupted run, on 1
 //   and on 2 threads, and writes the same CSV byte for byte and the same results (the checkpoint
 //   carries the program's history);
@@ -176,7 +177,7 @@ TEST_CASE("cone_ice killed mid-way and restarted into its own directory continue
   }
 }
 
-TEST_CASE("the plot runs without a shell; interrupted writes leave no temporaries",
+TEST_CASE("the plot runs without a shell, interrupted writes leave no temporaries",
           "[regression][examples]") {
   if (!have_bin_dir) {
     WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
@@ -203,4 +204,25 @@ TEST_CASE("the plot runs without a shell; interrupted writes leave no temporarie
   CHECK(!fs::exists(base / "injected"));
   CHECK(!fs::exists(fs::current_path() / "injected"));
   CHECK(!fs::exists(out / "summary.json.tmp123456"));
+}
+
+TEST_CASE("quickstart, which has no state to restart, prints the same on 1 and 2 threads",
+          "[regression][examples][restart]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  // (quickstart takes no options: the thread count is OpenMP's environment variable; its line
+  // prints the time of the first break, where it broke and the press force, 6 digits each)
+  std::vector<std::string> lines;
+  for (const char* threads : {"1", "2"}) {
+    const fs::path o = dir() / (std::string("quickstart_") + threads + ".stdout");
+    const int rc = exit_status(std::string("OMP_NUM_THREADS=") + threads + " " +
+                               command_line({binary("quickstart").string()}) + " > " +
+                               quote(o.string()) + " 2>&1 < /dev/null");
+    CHECK(rc == 0);
+    lines.push_back(slurp(o));
+  }
+  CHECK(lines[0].rfind("first crack after ", 0) == 0);
+  CHECK(lines[0] == lines[1]);
 }

@@ -42,7 +42,12 @@ struct Traits<std::vector<T>> {
   using value = T;
   static constexpr std::size_t per_item = 1;
   static std::size_t items(const std::vector<T>& f) { return f.size(); }
-  static void resize(std::vector<T>& f, std::size_t n) { f.resize(n); }
+  static void resize(std::vector<T>& f, std::size_t n) {
+    // tells GCC 12 at -O3 what the vector guarantees (size <= max_size); without it, resize's
+    // relocation raises a false -Wstringop-overflow on a copy of "2^63 bytes or more"
+    if (f.size() > f.max_size()) __builtin_unreachable();
+    f.resize(n);
+  }
   static T* data(std::vector<T>& f) { return f.data(); }
   static const T* data(const std::vector<T>& f) { return f.data(); }
 };

@@ -291,7 +291,7 @@ class Reader {
       fail(at, "section '" + std::string(tag) + "'", "a 12-byte section head",
            std::to_string(data_.size() - pos_) + " bytes (truncated file)");
     const std::string t(data_.data() + pos_, 4);
-    if (t != tag) fail(at, "section tag", "'" + std::string(tag) + "'", "'" + printable(t) + "'");
+    if (t != tag) fail(at, "section tag", quoted(tag), quoted(printable(t)));
     std::uint64_t len;
     detail::get(data_.data() + pos_ + 4, &len, 1);
     const std::size_t left = data_.size() - pos_ - 12;
@@ -338,6 +338,15 @@ class Reader {
       lead = false;
       s += d[c];
     }
+    return s;
+  }
+  // 'text', built by appending (GCC 12 warns, falsely, of an overflow in "'" + std::string(t))
+  static std::string quoted(std::string_view t) {
+    std::string s;
+    s.reserve(t.size() + 2);
+    s.push_back('\'');
+    s.append(t);
+    s.push_back('\'');
     return s;
   }
   static std::string printable(const std::string& t) {

@@ -143,7 +143,7 @@ TEST_CASE("field::hash is FNV-1a over the state fields' bytes, in list order",
   CHECK(field::hash(z, basis) != h);
 }
 
-TEST_CASE("field::permute moves every field; an empty optional field is skipped",
+TEST_CASE("field::permute moves every field, an empty optional field is skipped",
           "[unit][core][fields]") {
   const std::vector<index_t> perm = {2, 0, 3, 1};
   for (const bool with_scale : {true, false}) {

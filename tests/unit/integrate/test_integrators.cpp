@@ -72,7 +72,7 @@ TEST_CASE("velocity Verlet on a real sphere: the closed form to round-off", "[un
   CHECK(q.omega(0, 0) == 0);
 }
 
-TEST_CASE("fixed particles never move; driven ones drift with their velocity, unkicked",
+TEST_CASE("fixed particles never move, driven ones drift with their velocity, unkicked",
           "[unit][integrate]") {
   ParticleStore<double> p;
   p.add({0, 0, 0}, 0.05, 920);
@@ -108,7 +108,7 @@ TEST_CASE("fixed particles never move; driven ones drift with their velocity, un
   }
 }
 
-TEST_CASE("leapfrog: start() is a half kick then a full drift; later steps a kick and a drift",
+TEST_CASE("leapfrog: start() is a half kick then a full drift, later steps a kick and a drift",
           "[unit][integrate]") {
   auto p = dyadic_store();
   const double dt = 1.0 / 32;

@@ -113,7 +113,7 @@ TEST_CASE("unbreakable sets both strengths to the largest double", "[unit][scene
   CHECK(never.damping().alpha == m.damping);
 }
 
-TEST_CASE("rising_fit recovers the line of exact linear data; NaN with fewer than 3 samples",
+TEST_CASE("rising_fit recovers the line of exact linear data, NaN with fewer than 3 samples",
           "[unit][scene][lab]") {
   std::vector<double> x, y;
   for (int i = 0; i <= 100; ++i) {

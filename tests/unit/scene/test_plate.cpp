@@ -92,7 +92,7 @@ TEST_CASE("plate: every lattice neighbour bonded, K_n = 1e8 N/m, strengths 6000 
   CHECK(sim.damping().alpha == 0.05);
 }
 
-TEST_CASE("plate::state_figures: zero before any step; one step in, the strip's closed form",
+TEST_CASE("plate::state_figures: zero before any step, one step in, the strip's closed form",
           "[unit][scene][plate]") {
   const auto s = small_spec();
   auto sim = plate::make(s);

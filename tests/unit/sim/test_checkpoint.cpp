@@ -153,7 +153,7 @@ TEST_CASE("checkpoint: a checkpoint before the first step restarts too", "[unit]
 }
 
 TEST_CASE(
-    "watchdog: a NaN stops the run naming step, particle, bond and stage; the last good "
+    "watchdog: a NaN stops the run naming step, particle, bond and stage, the last good "
     "checkpoint stays on disk",
     "[unit][checkpoint][watchdog]") {
   const double dt = impact_dt<double, VelocityVerlet>();
