@@ -1,6 +1,7 @@
 #pragma once
-// Water (physics.md 6): buoyancy of the submerged spherical cap, quadratic water drag on the
-// submerged part, and the floating equilibria used to start level ice afloat.
+// Water (physics.md 6): buoyancy of the submerged spherical cap, buoyancy of the lattice cell a
+// sphere stands for (CellBuoyancy), quadratic water drag on the submerged part, and the floating
+// equilibria used to start level ice afloat.
 //
 // Frame: the water surface is the plane z = level (default 0), gravity acts along -z. A sphere
 // of radius R with centre height z has the submerged cap height
@@ -201,6 +202,62 @@ struct WaterDrag {
     return {2 / rate, rate_t >= rate_r ? "water drag" : "rotational water drag"};
   }
   [[nodiscard]] S potential(const BodyState<S>&) const { return 0; }
+};
+
+/// Buoyancy of the cell a sphere stands for (physics.md 6: "a sphere stands for its cell"): the
+/// water displaced by a vertical prism of plan area A_c and height H_c centred on the sphere,
+///     F = rho_w g A_c s,   s = clamp(level - (z - H_c / 2), 0, H_c)   (along +z, no torque).
+/// Prisms of one lattice column tile it exactly, so a sheet of such cells has the hydrostatic
+/// stiffness rho_w g per unit plan area and, with masses rho_i A_c H_c, the draft
+/// rho_i H / rho_w of its thickness H, whatever the packing and the particle size; spheres with
+/// the plain Buoyancy above give a sheet a solid fraction (pi / 6 for simple cubic) of both.
+/// A_c and H_c: pack::cell(lattice, d) for the lattice's own cell, or H_c = h / layers for a
+/// sheet of ice thickness h.
+///
+/// Conservative: potential U = rho_w g A_c [s^2 / 2 + H_c max(0, level - z - H_c / 2)], zero
+/// out of the water, continuous, -dU/dz = F.
+template <class S = double>
+struct CellBuoyancy {
+  struct params {
+    S water_density = 1025;                  ///< rho_w [kg/m^3]
+    S g = static_cast<S>(standard_gravity);  ///< gravitational acceleration magnitude [m/s^2]
+    S level = 0;                             ///< height of the water surface [m]
+    S plan_area = 0;                         ///< A_c, the cell's horizontal area [m^2]
+    S height = 0;                            ///< H_c, the cell's height [m]
+  };
+  params p;
+  static constexpr bool conservative = true;
+
+  explicit CellBuoyancy(const params& q) : p(q) {
+    require_positive("cell buoyancy water_density", static_cast<double>(p.water_density));
+    require_non_negative("cell buoyancy g", static_cast<double>(p.g));
+    require_finite("cell buoyancy level", static_cast<double>(p.level));
+    require_positive("cell buoyancy plan_area", static_cast<double>(p.plan_area));
+    require_positive("cell buoyancy height", static_cast<double>(p.height));
+  }
+
+  /// Submerged height of the prism centred at height z [m].
+  [[nodiscard]] S submerged_height(S z) const {
+    return std::clamp(p.level - (z - S(0.5) * p.height), S(0), p.height);
+  }
+  /// Vertical buoyancy force [N].
+  [[nodiscard]] S force(S z) const {
+    return p.water_density * p.g * p.plan_area * submerged_height(z);
+  }
+  void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>&) const { f.z() += force(b.x.z()); }
+  /// The hydrostatic stiffness rho_w g A_c on the particle's mass: dt_crit = 2 sqrt(m / k).
+  [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double) const {
+    const double k = static_cast<double>(p.water_density * p.g * p.plan_area);
+    if (!(k > 0)) return {};
+    return {2 * std::sqrt(static_cast<double>(b.mass) / k),
+            "cell buoyancy (hydrostatic stiffness)"};
+  }
+  /// Potential energy of the buoyancy force [J] (zero when the prism is out of the water).
+  [[nodiscard]] S potential(const BodyState<S>& b) const {
+    const S z = b.x.z(), s = submerged_height(z);
+    const S below = std::max(S(0), p.level - z - S(0.5) * p.height);
+    return p.water_density * p.g * p.plan_area * (S(0.5) * s * s + p.height * below);
+  }
 };
 
 /// Gravity, buoyancy and drag of one body of water.

@@ -82,6 +82,27 @@ inline long count_along(double L, double d, double step, double offset = 0.0) {
 }
 }  // namespace detail
 
+/// The cell one sphere of a lattice stands for, as box() lays the lattice out (layers along z):
+/// its plan area per sphere in a layer and the layer pitch. Their product is the volume per
+/// sphere, d^3 / phi with the solid fraction phi: pi / 6 (simple cubic), pi / (3 sqrt 2) (fcc,
+/// hcp).
+struct LatticeCell {
+  double plan_area;  ///< [m^2]
+  double height;     ///< layer pitch [m]
+  [[nodiscard]] double volume() const { return plan_area * height; }
+};
+inline LatticeCell cell(Lattice l, double d) {
+  require_positive("lattice cell diameter", d);
+  switch (l) {
+    case Lattice::simple_cubic:
+      return {d * d, d};
+    case Lattice::fcc:  // cubic cell a = sqrt 2 d, 2 sites per a^2 layer, layers a / 2 apart
+      return {d * d, d / std::sqrt(2.0)};
+    default:  // hcp: rows d apart, row pitch d sqrt(3) / 2, layers d sqrt(2/3) apart
+      return {d * d * std::sqrt(3.0) / 2.0, d * std::sqrt(2.0 / 3.0)};
+  }
+}
+
 /// An upper bound on the number of lattice sites box(spec) makes, computed without making them
 /// (in double: any size; a program checks it against its memory before it builds a scene).
 inline double site_bound(const BoxSpec& spec) {

@@ -1,11 +1,13 @@
 // Water (physics.md 6): buoyancy of the submerged cap and its exact potential, quadratic drag on
 // the submerged part, floating equilibria; a floating sphere settles, a sinking one reaches its
 // terminal velocity; bad input is refused with the field named.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <icedem/simulation.hpp>
 #include <icedem/water.hpp>
 #include <limits>
+#include <vector>
 
 using namespace icedem;
 
@@ -278,4 +280,184 @@ TEST_CASE("water: float build", "[unit][water]") {
   CHECK(t.z() < 0);  // the spin is damped
   CHECK(sphere_floating_height(0.1f, 512.5f, 1025.f) ==
         Approx(0).margin(1e-6));  // float resolution of R
+}
+
+// ---- a sphere stands for its cell (physics.md 6)
+
+namespace {
+// A floating sheet of ice thickness h: the lattice's layers (box() fills the box with whole
+// layers; the cell height is h / layers so that the cells fill the ice), masses rho_i A_c H_c,
+// and its rigid floating equilibrium under gravity and cell buoyancy, found by bisection on a
+// vertical shift to the resolution of double.
+struct FloatingSheet {
+  std::vector<double> z, mass;
+  double plan_area = 0;  ///< the area the sheet's cells cover: columns x A_c [m^2]
+  double cell_height = 0, cell_area = 0, bottom = 0;  ///< bottom: lowest cell face at rest [m]
+};
+FloatingSheet floating_sheet(pack::Lattice lattice, double d, double h, double rho_i,
+                             const CellBuoyancy<double>::params& water_base) {
+  // a sheet cut to whole cells: its layers (offset from each other in hcp and fcc) all hold
+  // the same number of spheres, so that they cover the same plan area; the first such size
+  // from about 1.2 x 0.9 m up, in steps of d / 8
+  pack::Packing<double> pk;
+  std::vector<double> levels;
+  bool equal = false;
+  for (int k = 0; k < 64 && !equal; ++k) {
+    pack::BoxSpec spec;
+    spec.size = {1.2 + k * d / 8, 0.9 + k * d / 8, h};
+    spec.diameter = d;
+    spec.lattice = lattice;
+    pk = pack::box<double>(spec);
+    levels.clear();
+    for (const auto& q : pk.positions) levels.push_back(q.z());
+    std::sort(levels.begin(), levels.end());
+    std::vector<int> count;
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+      if (i == 0 || levels[i] - levels[i - 1] > 1e-9 * d) count.push_back(0);
+      ++count.back();
+    }
+    equal = std::adjacent_find(count.begin(), count.end(), std::not_equal_to<>()) == count.end();
+  }
+  REQUIRE(equal);
+  levels.erase(std::unique(levels.begin(), levels.end(),
+                           [&](double a, double b) { return std::abs(a - b) < 1e-9 * d; }),
+               levels.end());
+  const auto layers = static_cast<double>(levels.size());
+  const pack::LatticeCell c = pack::cell(lattice, d);
+  FloatingSheet s;
+  s.cell_area = c.plan_area;
+  s.cell_height = h / layers;
+  s.plan_area = static_cast<double>(pk.positions.size()) / layers * c.plan_area;
+  auto water = water_base;
+  water.plan_area = s.cell_area, water.height = s.cell_height;
+  const CellBuoyancy<double> b(water);
+  // the layers, re-spaced to the cell height (a sheet of thickness h exactly)
+  for (const auto& q : pk.positions) {
+    const auto k =
+        std::lower_bound(levels.begin(), levels.end(), q.z() - 1e-9 * d) - levels.begin();
+    s.z.push_back((static_cast<double>(k) + 0.5) * s.cell_height);
+    s.mass.push_back(rho_i * s.cell_area * s.cell_height);
+  }
+  double weight = 0;
+  for (double m : s.mass) weight += m * water.g;
+  auto net = [&](double shift) {
+    double f = -weight;
+    for (double zi : s.z) f += b.force(zi + shift);
+    return f;  // increasing as the sheet goes down (shift decreasing): monotone in shift
+  };
+  double lo = -2 * h, hi = h;  // net(lo) > 0 (fully submerged, rho_i < rho_w), net(hi) < 0
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (net(mid) > 0 ? lo : hi) = mid;
+  }
+  for (double& zi : s.z) zi += 0.5 * (lo + hi);
+  s.bottom = 0.5 * (lo + hi);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("lattice cells: plan area x layer pitch = d^3 / solid fraction, as box() lays them out",
+          "[unit][water]") {
+  const double d = 0.05;
+  // solid fractions pi / 6 and pi / (3 sqrt 2); the cell formulas are a few roundings: 1e-14
+  CHECK(pack::cell(pack::Lattice::simple_cubic, d).volume() == Approx(d * d * d).epsilon(1e-14));
+  for (auto l : {pack::Lattice::fcc, pack::Lattice::hcp})
+    CHECK(pi / 6 * d * d * d / pack::cell(l, d).volume() ==
+          Approx(pi / (3 * std::sqrt(2.0))).epsilon(1e-14));
+  // in-layer pitches (along x, between rows along y) of box()'s layers
+  struct Pitch {
+    pack::Lattice l;
+    double dx, dy;
+  };
+  for (const Pitch q : {Pitch{pack::Lattice::simple_cubic, d, d},
+                        Pitch{pack::Lattice::fcc, std::sqrt(2.0) * d, d / std::sqrt(2.0)},
+                        Pitch{pack::Lattice::hcp, d, d * std::sqrt(3.0) / 2}}) {
+    const pack::LatticeCell c = pack::cell(q.l, d);
+    CHECK(q.dx * q.dy == Approx(c.plan_area).epsilon(1e-14));
+    pack::BoxSpec spec;
+    spec.size = {1.0, 1.0, 0.3};
+    spec.diameter = d;
+    spec.lattice = q.l;
+    const auto pk = pack::box<double>(spec);
+    std::vector<double> z;
+    for (const auto& p : pk.positions) z.push_back(p.z());
+    std::sort(z.begin(), z.end());
+    z.erase(std::unique(z.begin(), z.end(), [&](double a, double b) { return b - a < 1e-9 * d; }),
+            z.end());
+    INFO(pack::to_string(q.l));
+    REQUIRE(z.size() >= 3);
+    for (std::size_t k = 1; k < z.size(); ++k)
+      CHECK(z[k] - z[k - 1] == Approx(c.height).epsilon(1e-12));  // the layer pitch
+    // sites of one layer in a W x W window: W^2 / A_c, give or take a row and a column at the
+    // window's edges: (W / dy -+ 1)(W / dx -+ 1)
+    const double W = 0.6, x0 = 0.2;
+    double n = 0;
+    for (const auto& p : pk.positions)
+      n += std::abs(p.z() - z[1]) < 1e-9 * d && p.x() >= x0 && p.x() < x0 + W && p.y() >= x0 &&
+           p.y() < x0 + W;
+    CHECK(n >= (W / q.dy - 1) * (W / q.dx - 1));
+    CHECK(n <= (W / q.dy + 1) * (W / q.dx + 1));
+  }
+}
+
+TEST_CASE(
+    "a sheet of cells floats like a plate: mass rho_i h, draft rho_i h / rho_w, "
+    "stiffness rho_w g per area, for every packing and particle size",
+    "[unit][water]") {
+  const double h = 0.2, rho_i = 920, rho_w = 1025, g = standard_gravity;
+  const CellBuoyancy<double>::params w{rho_w, g, 0.0, 1.0, 1.0};
+  for (auto l : {pack::Lattice::simple_cubic, pack::Lattice::fcc, pack::Lattice::hcp})
+    for (const double d : {0.1, 0.05, 0.04}) {
+      INFO(pack::to_string(l) << ", d = " << d);
+      const FloatingSheet s = floating_sheet(l, d, h, rho_i, w);
+      double m = 0;
+      for (double mi : s.mass) m += mi;
+      // the cells tile the sheet exactly, so these hold to round-off; the issue asks 2 %, the
+      // bisection and the sums are good to ~1e-12
+      CHECK(m / s.plan_area == Approx(rho_i * h).epsilon(1e-12));
+      CHECK(-s.bottom == Approx(rho_i * h / rho_w).epsilon(1e-9));
+      auto p = w;
+      p.plan_area = s.cell_area, p.height = s.cell_height;
+      const CellBuoyancy<double> b(p);
+      const double e = 1e-4 * h;  // inside one cell face: the force is linear there
+      double up = 0, down = 0;
+      for (double zi : s.z) up += b.force(zi + e), down += b.force(zi - e);
+      CHECK((down - up) / (2 * e) / s.plan_area == Approx(rho_w * g).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("spheres with their own volume float too light and too soft (why cells)",
+          "[unit][water]") {
+  // a simple cubic sheet of spheres of density rho_i: mass per area pi / 6 of rho_i h, and a
+  // waterline crossing spheres at their equators gives pi R^2 = pi / 4 of the cell area
+  const double d = 0.1, R = 0.05, rho_i = 920, h = 0.2;
+  const double sphere_mass = rho_i * 4.0 / 3.0 * pi * R * R * R;
+  const double per_area = 2 * sphere_mass / (d * d);  // two layers per column
+  CHECK(per_area / (rho_i * h) == Approx(pi / 6).epsilon(1e-14));
+  const Buoyancy<double> sph;
+  const double e = 1e-6;
+  const double k = (sph.force(R, -e) - sph.force(R, e)) / (2 * e) / (d * d);
+  // -dF/dz at the equator is rho_w g pi R^2 (to O(e^2)); per cell area pi / 4 of rho_w g
+  CHECK(k / (1025 * standard_gravity) == Approx(pi / 4).epsilon(1e-6));
+}
+
+TEST_CASE("cell buoyancy: force, potential, time-step limit, refusals", "[unit][water]") {
+  const CellBuoyancy<double> b({1000.0, 10.0, 0.5, 0.02, 0.1});  // level 0.5 m
+  // prism [z - 0.05, z + 0.05]: out of the water, half in, fully in
+  CHECK(b.force(0.56) == 0);
+  CHECK(b.force(0.5) == Approx(1000 * 10 * 0.02 * 0.05).epsilon(1e-14));
+  CHECK(b.force(0.3) == Approx(1000 * 10 * 0.02 * 0.1).epsilon(1e-14));
+  // -dU/dz = F: centred differences of the exact potential, at a partly and a fully wet prism
+  for (const double z : {0.48, 0.3}) {
+    const double e = 1e-6;
+    BodyState<double> a{Vec3<double>(0, 0, z - e), {}, {}, 0.05, 1.0, 0};
+    BodyState<double> c{Vec3<double>(0, 0, z + e), {}, {}, 0.05, 1.0, 0};
+    CHECK((b.potential(a) - b.potential(c)) / (2 * e) == Approx(b.force(z)).epsilon(1e-7));
+  }
+  BodyState<double> dry{Vec3<double>(0, 0, 0.7), {}, {}, 0.05, 1.0, 0};
+  CHECK(b.potential(dry) == 0);
+  // dt = 2 sqrt(m / (rho_w g A_c))
+  CHECK(b.critical_step(dry, 0).dt == Approx(2 * std::sqrt(1.0 / (1000 * 10 * 0.02))));
+  CHECK_THROWS_AS(CellBuoyancy<double>({1000.0, 10.0, 0.0, 0.0, 0.1}), InputError);
+  CHECK_THROWS_AS(CellBuoyancy<double>({1000.0, 10.0, 0.0, 0.02, -1.0}), InputError);
 }
