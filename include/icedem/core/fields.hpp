@@ -45,7 +45,9 @@ struct Traits<std::vector<T>> {
   static void resize(std::vector<T>& f, std::size_t n) {
     // tells GCC 12 at -O3 what the vector guarantees (size <= max_size); without it, resize's
     // relocation raises a false -Wstringop-overflow on a copy of "2^63 bytes or more"
+#if defined(__GNUC__)
     if (f.size() > f.max_size()) __builtin_unreachable();
+#endif
     f.resize(n);
   }
   static T* data(std::vector<T>& f) { return f.data(); }
