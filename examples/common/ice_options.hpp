@@ -38,7 +38,14 @@ inline void add_ice_options(Options& o, const std::string& out_default) {
         within(0, 100));
   o.add("structure-friction", "0.15", "ice-structure friction mu [-]", within(0, 10));
   o.add("water-density", "1025", "sea water density [kg/m^3]", within(10, 1e5));
-  o.add("drag-coefficient", "0.8", "water drag coefficient C_d [-]", within(0, 10));
+  o.add("drag-coefficient", "0.8", "form drag coefficient C_d of an exposed ice face [-]",
+        within(0, 10));
+  o.add("skin-friction", "0.004",
+        "skin-friction coefficient C_w of the water on the ice underside [-]", within(0, 1));
+  o.add("contact-steps", "10",
+        "time steps per shortest contact (ice-ice, ice-structure): dt <= t_c / N (with "
+        "--timestep 0)",
+        within(1, 1e4));
   o.add("damping", "0", "Cundall local damping alpha (0: none; water drag damps the sheet)",
         {0, 1, false, true});
   o.add("flexural-strength", "0",
@@ -61,7 +68,7 @@ struct IceScene : scene::LevelIce {
   double duration = 3, sheet_length = 0, sheet_width = 0;  ///< as given (0: the default)
   double gap = 0.1;
   double sigma_f = 0.6e6, E_ice = 0;  ///< ISO 19906 inputs
-  double timestep = 0, timestep_fraction = 0.5;
+  double timestep = 0, timestep_fraction = 0.5, contact_steps = 10;
   std::int64_t sample_every = 0, vtk_every = 0;
   int threads = 0;
   bool quiet = false, no_plot = false;
@@ -193,6 +200,7 @@ inline IceScene read_ice_scene(Options& o) {
   s.ice_steel.friction = o.non_negative("structure-friction");
   s.wp.water_density = s.rho_w;
   s.wp.drag_coefficient = o.non_negative("drag-coefficient");
+  s.wp.skin_friction_coefficient = o.non_negative("skin-friction");
   s.damping = o.in_range("damping", 0, 1, false, true);
   s.so.track_energy = true;
   s.so.skin = 0.1 * s.d;
@@ -209,6 +217,7 @@ inline IceScene read_ice_scene(Options& o) {
   if (s.E_ice == 0) s.E_ice = pi / 4 * s.bp.bond_modulus;
   s.timestep = o.non_negative("timestep");
   s.timestep_fraction = o.in_range("timestep-fraction", 0, 1, true);
+  s.contact_steps = o.in_range("contact-steps", 1, 1e4);
   s.sample_every = o.integer("sample-every", 0, 1LL << 40);
   s.vtk_every = o.integer("vtk-every", 0, 1LL << 40);
   s.no_iso = o.flag_value("no-iso");
@@ -253,11 +262,25 @@ inline std::string ice_configuration(const Options& o, double length, double wid
   return c.str();
 }
 
-/// The time step (--timestep, or --timestep-fraction of the guard's critical step; a step above
-/// the limit is bad input) and the sampling interval in steps (--sample-every, or 1 ms).
+/// The time step (--timestep, or the smaller of --timestep-fraction of the guard's critical
+/// step and the shortest contact time over --contact-steps; a step above the guard's limit is
+/// bad input) and the sampling interval in steps (--sample-every, or 1 ms).
 struct StepPlan {
   TimestepChoice dt;
+  scene::ContactTimes contact;  ///< the scene's contact durations
+  std::string chosen_by;        ///< "--timestep", "guard" or "contact"
   std::int64_t steps = 0, every = 1;
+  /// dt over the shortest contact time (physics.md 7: <= 0.1 resolves impacts).
+  [[nodiscard]] double over_contact() const { return dt.dt / contact.shortest(); }
+  /// One line for stderr: dt, what chose it, the guard's limit, steps per contact.
+  [[nodiscard]] std::string describe() const {
+    std::ostringstream os;
+    os.precision(4);
+    os << "dt = " << dt.dt << " s (by " << chosen_by << "; " << dt.limit.mode << " limit "
+       << dt.limit.dt_crit << " s; " << 1 / over_contact() << " steps per "
+       << contact.shortest_mode() << " of " << contact.shortest() << " s), " << steps << " steps";
+    return os.str();
+  }
 };
 template <class Sim>
 StepPlan plan_steps(const IceScene& s, Sim& sim, double duration) {
@@ -266,6 +289,12 @@ StepPlan plan_steps(const IceScene& s, Sim& sim, double duration) {
     p.dt = pick_timestep(sim, s.timestep, s.timestep_fraction);
   } catch (const InputError& e) {
     throw UsageError(std::string("--timestep: ") + e.what());
+  }
+  p.contact = scene::contact_times(s);
+  p.chosen_by = s.timestep > 0 ? "--timestep" : "guard";
+  if (s.timestep == 0 && p.contact.shortest() / s.contact_steps < p.dt.dt) {
+    p.dt.dt = p.contact.shortest() / s.contact_steps;
+    p.chosen_by = "contact";
   }
   const double steps = std::ceil(duration / p.dt.dt);
   if (!(steps <= max_steps)) {
@@ -336,6 +365,14 @@ void put_ice_run(Json& j, const IceScene& sc, const Sim& sim, const StepPlan& pl
   j.set("bonds_broken_shear", sim.cracks().shear());
   j.set("steps", static_cast<long long>(plan.steps));
   j.set("timestep_s", plan.dt.dt);
+  j.set("timestep_chosen_by", plan.chosen_by);
+  j.set("timestep_guard_limit_s", plan.dt.limit.dt_crit);
+  j.set("contact_time_ice_ice_s", plan.contact.ice_ice);
+  j.set("contact_time_ice_structure_s", plan.contact.ice_structure);
+  j.set("timestep_over_contact_time", plan.over_contact());
+  j.set("skin_friction_coefficient", sc.wp.skin_friction_coefficient);
+  j.set("drag_coefficient", sc.wp.drag_coefficient);
+  j.set("particle_mass_kg", sc.particle_mass());
   j.set("simulated_s", sim.time());
   j.set("wall_s", run.wall_s);
   j.set("restart_step", static_cast<long long>(start));

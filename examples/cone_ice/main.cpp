@@ -58,9 +58,7 @@ int main(int argc, char** argv) {
       if (start > 0) cli::restore_records(sim->restored_payload(), rec, run);
       if (!sc.quiet)
         cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
-                    << sim->bonds().size() << " bonds, dt = " << plan.dt.dt << " s ("
-                    << plan.dt.limit.mode << " limit " << plan.dt.limit.dt_crit << " s), "
-                    << plan.steps << " steps"
+                    << sim->bonds().size() << " bonds, " << plan.describe()
                     << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
                     << "\n";
       io::FrameSeries<Sim> frames(sc.out, sc.vtk_every, *sim, start > 0);

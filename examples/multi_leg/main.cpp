@@ -79,9 +79,7 @@ int main(int argc, char** argv) {
       const auto plan = cli::plan_steps(sc, *sim, T);
       if (!sc.quiet)
         cli::info() << "multi_leg: " << sim->particles().size() << " particles, "
-                    << sim->bonds().size() << " bonds, dt = " << plan.dt.dt << " s ("
-                    << plan.dt.limit.mode << " limit " << plan.dt.limit.dt_crit << " s), "
-                    << plan.steps << " steps\n";
+                    << sim->bonds().size() << " bonds, " << plan.describe() << "\n";
       load::LoadRecorder rec(ids, csvs);
       scene::RunResult run;
       // --checkpoint-every / --restart: the jacket's run (the isolated cone is run afresh)

@@ -73,7 +73,12 @@ TEST_CASE("energy ledger across a break: driven work = strain energy released + 
   CHECK(e.released_by_breaks == Approx(held).epsilon(1e-3));  // within one load increment
   CHECK(e.work_in() == Approx(e.released_by_breaks).epsilon(1e-3));
   CHECK(std::abs(e.total()) < 1e-3 * e.work_in());
-  CHECK(sim.cracks().events()[0].energy == Approx(e.released_by_breaks));
+  // the crack log keeps the bond's own energy F^2 / (2 K); the ledger adds the half step of
+  // work the withdrawn load no longer does (velocity Verlet's trapezoid share: -F v dt / 2 for
+  // the pull F on the driven sphere moving at v), so that it closes (BondStage::commit_breaks)
+  const double crack = sim.cracks().events()[0].energy;
+  const double F = std::sqrt(2 * KN * crack);
+  CHECK(crack + 0.5 * 1e-6 * (-F * 0.01) == Approx(e.released_by_breaks).epsilon(1e-9));
 }
 
 TEST_CASE(

@@ -37,6 +37,13 @@ TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
                      "bonds", "bonds_broken", "steps", "simulated_s", "wall_s", "state_hash",
                      "energy_balance_error", "params_file"});
   CHECK(std::stod(ja.at("peak_force_x_n")) > 0);  // the ice met the cone
+  // physics.md 7: the shortest contact (ice-ice or ice-structure) spans >= 10 steps, the
+  // default --contact-steps (the step is t_c / 10 to a rounding when the contact chooses it)
+  CHECK(std::stod(ja.at("timestep_over_contact_time")) <= 0.1 * (1 + 1e-12));
+  // nothing is flung off: the fastest free particle stays below 10 x the drift (the guard's
+  // speed), and the energy ledger closes to 1 % of the turnover
+  CHECK(std::stod(ja.at("max_speed_over_drift")) <= 10);
+  CHECK(std::stod(ja.at("energy_balance_error")) <= 0.01);
   CHECK(std::stod(ja.at("iso_croasdale_n")) > 0);
   CHECK(ja.at("params_file").find("h0.1_d0.1") != std::string::npos);
   REQUIRE(fs::exists(a / "loads.csv"));

@@ -15,11 +15,11 @@
 #define ICEDEM_INSTANCES_1(X)                                                                    \
   X(icedem::Simulation<double, icedem::LinearContact<double>,                                    \
                        icedem::ParallelBond<double, icedem::MohrCoulomb<double>>,                \
-                       icedem::CellList, icedem::Water<double>, icedem::NoDamping,               \
+                       icedem::CellList, icedem::CellWater<double>, icedem::NoDamping,           \
                        icedem::VelocityVerlet>)                                                  \
   X(icedem::Simulation<double, icedem::LinearContact<double>,                                    \
                        icedem::ParallelBond<double, icedem::MohrCoulomb<double>>,                \
-                       icedem::CellList, icedem::Water<double>, icedem::LocalDamping,            \
+                       icedem::CellList, icedem::CellWater<double>, icedem::LocalDamping,        \
                        icedem::VelocityVerlet>)                                                  \
   X(icedem::Simulation<double, icedem::LinearContact<double>, icedem::NoBonds, icedem::CellList, \
                        icedem::NoBodyForce<double>, icedem::NoDamping, icedem::VelocityVerlet>)

@@ -16,6 +16,9 @@
 //                                         (pending[k0..k1) is cleared first); returns how many
 //   on_break(store, particles, k)         BondBreak: mode, dominant term, stress ratio, energy held
 //   release(store, k)                     zero the loads of broken bond k
+//   withdraw(store, particles, k)         optional: take bond k's forces and torques of this
+//                                         step back off particles.f / .torque (a break is then
+//                                         applied in the step it is found, not one step late)
 //   energy(store, k)                      strain energy [J]
 //   stiffness(store, k)                   LinkStiffness for the time-step guard
 //   finite(store, k)                      whether bond k's loads are finite (watchdog)

@@ -182,6 +182,29 @@ struct ParallelBond {
     const auto chk = scaled ? breakage.check(s, st.scale_n[k], st.scale_s[k]) : breakage.check(s);
     return {chk.mode, chk.term, static_cast<double>(chk.ratio), energy(st, k)};
   }
+  /// Takes bond k's forces and torques of this step back off its two particles: the loads the
+  /// update added (the same arms, from the positions it saw), so that a bond found broken is
+  /// broken in the step it is found (its over-strength load does not act for one more step).
+  /// Returns their power at the particles' velocities now [W] (for the energy ledger: see
+  /// BondStage::commit_breaks).
+  double withdraw(const store_type& st, ParticleStore<S>& ps, index_t k) const {
+    const auto ku = static_cast<std::size_t>(k);
+    const index_t a = st.a[ku], b = st.b[ku];
+    const Vec3<S> d = ps.x.col(b) - ps.x.col(a);
+    const S L = d.norm();
+    const Vec3<S> n = d / L;
+    const Vec3<S> ca = (ps.radius[a] + S(0.5) * (L - ps.radius[a] - ps.radius[b])) * n;
+    const Vec3<S> cb = ca - d;
+    const Vec3<S> fb = -st.fn[k] * n + Vec3<S>(st.fs.col(k));
+    const Vec3<S> m = st.mt[k] * n + Vec3<S>(st.mb.col(k));
+    ps.f.col(a) += fb;  // the update added -fb to a, +fb to b
+    ps.f.col(b) -= fb;
+    const Vec3<S> ta = -m - ca.cross(fb), tb = m + cb.cross(fb);
+    ps.torque.col(a) -= ta;  // it added ta to a, tb to b
+    ps.torque.col(b) -= tb;
+    return static_cast<double>(-fb.dot(ps.v.col(a)) + fb.dot(ps.v.col(b)) +
+                               ta.dot(ps.omega.col(a)) + tb.dot(ps.omega.col(b)));
+  }
   void release(store_type& st, index_t k) const {
     st.fn[k] = 0;
     st.mt[k] = 0;

@@ -66,6 +66,16 @@ struct LinearContact {
   [[nodiscard]] S max_normal_stiffness(S /*m_eff*/, S /*r_eff*/) const { return p.kn; }
   [[nodiscard]] S max_tangential_stiffness(S, S) const { return p.ks; }
   [[nodiscard]] S damping_ratio() const { return zeta; }
+  /// Duration of a head-on contact of effective mass m_eff (m1 m2 / (m1 + m2); a particle's own
+  /// mass against a rigid structure) [s]: half a period of the damped oscillator,
+  /// t_c = pi / (omega sqrt(1 - zeta^2)), omega = sqrt(k_n / m_eff) (physics.md 7). With the
+  /// force clamped at zero the contact ends earlier, when k x + c x' = 0: by
+  /// atan(2 zeta sqrt(1 - zeta^2) / (1 - 2 zeta^2)) / pi of it (zeta = 0.1: 6.4 %).
+  [[nodiscard]] double contact_time(double m_eff) const {
+    require_positive("contact_time m_eff", m_eff);
+    const double z = static_cast<double>(zeta);
+    return pi / (std::sqrt(static_cast<double>(p.kn) / m_eff) * std::sqrt(1 - z * z));
+  }
 };
 
 static_assert(ContactLaw<LinearContact<double>, double>);

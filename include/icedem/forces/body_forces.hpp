@@ -3,6 +3,7 @@
 // water.hpp). Each is a small value type with apply(); BodyForces<...> composes several.
 #include <algorithm>
 #include <concepts>
+#include <cstdint>
 #include <limits>
 #include <tuple>
 #include <vector>
@@ -18,6 +19,16 @@ struct BodyState {
   Vec3<S> x, v, omega;
   S radius, mass;
   index_t index;  ///< position in the particle store
+};
+
+/// The bond list as a body force that depends on its particle's neighbours may read it
+/// (optional member topology(positions, bonds) of a body force, e.g. CellDrag's exposed faces):
+/// bond k joins a[k] and b[k] and holds while intact[k] != 0. Empty for an unbonded scene.
+struct BondListView {
+  const index_t* a = nullptr;
+  const index_t* b = nullptr;
+  const std::uint8_t* intact = nullptr;
+  std::size_t size = 0;
 };
 
 /// What limits the time step of a body force on one particle (critical_step, optional member
@@ -108,6 +119,18 @@ struct BodyForces {
   }
   [[nodiscard]] S potential(const BodyState<S>& b) const {
     return std::apply([&](const auto&... x) { return (S(0) + ... + x.potential(b)); }, forces);
+  }
+  /// Tells the members that read the bond list (topology(x, bonds)) that it changed.
+  template <class X>
+  void topology(const X& x, const BondListView& bonds) {
+    std::apply(
+        [&](auto&... y) {
+          auto one = [&](auto& z) {
+            if constexpr (requires { z.topology(x, bonds); }) z.topology(x, bonds);
+          };
+          (one(y), ...);
+        },
+        forces);
   }
   /// The tightest limit of the members that have one.
   [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double speed) const {

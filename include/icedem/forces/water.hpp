@@ -1,7 +1,9 @@
 #pragma once
 // Water (physics.md 6): buoyancy of the submerged spherical cap, buoyancy of the lattice cell a
-// sphere stands for (CellBuoyancy), quadratic water drag on the submerged part, and the floating
-// equilibria used to start level ice afloat.
+// sphere stands for (CellBuoyancy), quadratic water drag on the submerged part of a sphere
+// (WaterDrag) or on the exposed faces and wet underside of its cell (CellDrag), and the floating
+// equilibria used to start level ice afloat. Water = sphere buoyancy and drag; CellWater = the
+// cells' (a floating sheet that behaves as a plate).
 //
 // Frame: the water surface is the plane z = level (default 0), gravity acts along -z. A sphere
 // of radius R with centre height z has the submerged cap height
@@ -10,7 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "../core/error.hpp"
 #include "../core/types.hpp"
@@ -57,6 +61,26 @@ template <class S>
 [[nodiscard]] inline S cap_volume_integral(S R, S h) {
   const S h3 = h * h * h;
   return S(pi) * (R * h3 / S(3) - h3 * h / S(12));
+}
+
+/// Spin damping of a sphere of radius R with the wet fraction `wet` [N m]:
+/// -1/2 rho_w C_r R^5 wet |omega| omega (WaterDrag, CellDrag).
+template <class S>
+[[nodiscard]] inline Vec3<S> spin_torque(S rho_w, S C_r, S R, S wet, const Vec3<S>& omega) {
+  const S R2 = R * R;
+  return (S(-0.5) * rho_w * C_r * R2 * R2 * R * wet * omega.norm()) * omega;
+}
+
+/// The explicit step limit of a quadratic drag on a sphere of mass m and radius R: the
+/// relaxation rate rate_t of its translation (linearised at the speed that gave it) and that of
+/// its spin drag at speed / R, rho_w C_r R^5 w / I, must both stay below 2 / dt.
+inline BodyLimit drag_step(double rate_t, const char* mode, double rho_w, double C_r, double R,
+                           double m, double speed) {
+  const double w = speed / R, I = 0.4 * m * R * R;
+  const double rate_r = rho_w * C_r * R * R * R * R * R * w / I;
+  const double rate = std::max(rate_t, rate_r);
+  if (!(rate > 0)) return {};
+  return {2 / rate, rate_t >= rate_r ? mode : "rotational water drag"};
 }
 
 }  // namespace water
@@ -173,10 +197,7 @@ struct WaterDrag {
     const S h = water::cap_height(R, z, p.level);
     if (h <= S(0)) return Vec3<S>::Zero();
     const S wet = water::cap_volume(R, h) / (S(4.0 / 3.0 * pi) * R * R * R);
-    const S R2 = R * R;
-    return (S(-0.5) * p.water_density * p.rotational_drag_coefficient * R2 * R2 * R * wet *
-            omega.norm()) *
-           omega;
+    return water::spin_torque(p.water_density, p.rotational_drag_coefficient, R, wet, omega);
   }
 
   void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>& t) const {
@@ -194,12 +215,8 @@ struct WaterDrag {
     const double rho = static_cast<double>(p.water_density);
     const double u = speed + static_cast<double>(p.current.norm());
     const double rate_t = rho * static_cast<double>(p.drag_coefficient) * pi * R * R * u / m;
-    const double w = speed / R, I = 0.4 * m * R * R;
-    const double rate_r =
-        rho * static_cast<double>(p.rotational_drag_coefficient) * R * R * R * R * R * w / I;
-    const double rate = std::max(rate_t, rate_r);
-    if (!(rate > 0)) return {};
-    return {2 / rate, rate_t >= rate_r ? "water drag" : "rotational water drag"};
+    return water::drag_step(rate_t, "water drag", rho,
+                            static_cast<double>(p.rotational_drag_coefficient), R, m, speed);
   }
   [[nodiscard]] S potential(const BodyState<S>&) const { return 0; }
 };
@@ -260,6 +277,158 @@ struct CellBuoyancy {
   }
 };
 
+/// Water drag on the cells of a floating sheet (physics.md 6, "Drag"): skin friction on the
+/// wetted underside and form drag on the faces exposed to the relative flow, so that an intact
+/// sheet feels the drag of a plate, not of thousands of balls, whatever the particle size:
+///   skin friction (a cell whose underside is exposed and wet):
+///       F_h = -1/2 rho_w C_w A_c |u_h| u_h                       (u_h: horizontal part of u)
+///   form drag on each exposed face whose outward normal n faces the flow (u . n > 0):
+///       F = -1/2 rho_w C_d A_f (u . n)^2 n,  A_f = face width x submerged height of the cell
+///       (vertical faces), A_c (the underside while wet, the top once the cell is under water)
+///   spin damping of the sphere itself, as WaterDrag's, on the wet fraction of the cell.
+/// u = v - v_w relative to a uniform current. The cell is the prism of plan area A_c and height
+/// H_c centred on the sphere (CellBuoyancy's); its submerged height s = clamp(level - (z -
+/// H_c / 2), 0, H_c). Face widths face_x, face_y: pack::cell() (the edge length per exposed
+/// sphere of the lattice, so that a straight edge of length W exposes W x draft).
+///
+/// Which faces are exposed comes from the bond list (topology(), called by the simulation when
+/// bonds are made or break and at every neighbour-list rebuild): a face is covered while an
+/// intact bond points within acos(0.6) = 53 deg of its outward normal. A crack face, a free
+/// edge, a piece's front and underside are exposed; a particle the list does not reach (an
+/// unbonded scene) has every face exposed. Broken pieces pressed together are not shadowed
+/// (their fronts are exposed); nor are pieces in another's wake.
+///
+/// Every term is dissipative (F . u <= 0). Not modelled: added mass, wave radiation, lift,
+/// suction on the lee faces. Non-conservative: its work is booked as external work.
+template <class S = double>
+struct CellDrag {
+  struct params {
+    S water_density = 1025;                  ///< rho_w [kg/m^3]
+    S skin_friction_coefficient = S(0.004);  ///< C_w on the wetted plan area [-]
+    S drag_coefficient = S(0.8);             ///< C_d of an exposed face [-]
+    S rotational_drag_coefficient = S(0.1);  ///< C_r [-]
+    Vec3<S> current = Vec3<S>::Zero();       ///< water velocity v_w [m/s]
+    S level = 0;                             ///< height of the water surface [m]
+    S plan_area = 0;                         ///< A_c [m^2]
+    S height = 0;                            ///< H_c [m]
+    S face_x = 0;                            ///< width of a face normal to x [m]
+    S face_y = 0;                            ///< width of a face normal to y [m]
+  };
+  /// Face bits: +x, -x, +y, -y, top (+z), underside (-z).
+  enum Face : std::uint8_t { px = 1, mx = 2, py = 4, my = 8, top = 16, bottom = 32, all = 63 };
+  /// A bond covers a face when its direction's component along the face normal is at least this.
+  static constexpr double cover_cosine = 0.6;
+
+  params p;
+  std::vector<std::uint8_t> faces;  ///< exposed faces per particle (topology())
+  static constexpr bool conservative = false;
+
+  explicit CellDrag(const params& q) : p(q) {
+    require_positive("cell drag water_density", static_cast<double>(p.water_density));
+    require_non_negative("cell drag skin_friction_coefficient",
+                         static_cast<double>(p.skin_friction_coefficient));
+    require_non_negative("cell drag drag_coefficient", static_cast<double>(p.drag_coefficient));
+    require_non_negative("cell drag rotational_drag_coefficient",
+                         static_cast<double>(p.rotational_drag_coefficient));
+    for (int k = 0; k < 3; ++k)
+      require_finite("cell drag current", static_cast<double>(p.current[k]));
+    require_finite("cell drag level", static_cast<double>(p.level));
+    require_positive("cell drag plan_area", static_cast<double>(p.plan_area));
+    require_positive("cell drag height", static_cast<double>(p.height));
+    require_positive("cell drag face_x", static_cast<double>(p.face_x));
+    require_positive("cell drag face_y", static_cast<double>(p.face_y));
+  }
+
+  /// The exposed faces of particle i (all of them for one the bond list did not reach).
+  [[nodiscard]] std::uint8_t exposed(index_t i) const {
+    return static_cast<std::size_t>(i) < faces.size() ? faces[static_cast<std::size_t>(i)]
+                                                      : std::uint8_t{all};
+  }
+  /// Exposed faces from the intact bonds at positions x (3 x n).
+  template <class X>
+  void topology(const X& x, const BondListView& bonds) {
+    faces.assign(static_cast<std::size_t>(x.cols()), std::uint8_t{all});
+    const S c = static_cast<S>(cover_cosine);
+    auto cover = [&](index_t i, const Vec3<S>& n) {
+      std::uint8_t m = 0;
+      if (n.x() >= c) m |= px;
+      if (-n.x() >= c) m |= mx;
+      if (n.y() >= c) m |= py;
+      if (-n.y() >= c) m |= my;
+      if (n.z() >= c) m |= top;
+      if (-n.z() >= c) m |= bottom;
+      faces[static_cast<std::size_t>(i)] &= static_cast<std::uint8_t>(~m);
+    };
+    for (std::size_t k = 0; k < bonds.size; ++k) {
+      if (!bonds.intact[k]) continue;
+      const index_t a = bonds.a[k], b = bonds.b[k];
+      const Vec3<S> d = x.col(b) - x.col(a);
+      const S L = d.norm();
+      if (!(L > S(0))) continue;
+      cover(a, d / L);
+      cover(b, -d / L);
+    }
+  }
+
+  /// Submerged height of particle's cell centred at height z [m].
+  [[nodiscard]] S submerged_height(S z) const {
+    return std::clamp(p.level - (z - S(0.5) * p.height), S(0), p.height);
+  }
+  /// Drag force on a cell at height z moving at v with the exposed faces `ex` [N].
+  [[nodiscard]] Vec3<S> force(S z, const Vec3<S>& v, std::uint8_t ex) const {
+    const S s = submerged_height(z);
+    if (s <= S(0)) return Vec3<S>::Zero();
+    const Vec3<S> u = v - p.current;
+    const S q = S(0.5) * p.water_density;
+    Vec3<S> f = Vec3<S>::Zero();
+    if (ex & bottom) {  // the wet underside: skin friction
+      const S uh = std::sqrt(u.x() * u.x() + u.y() * u.y());
+      const S k = -q * p.skin_friction_coefficient * p.plan_area * uh;
+      f.x() += k * u.x();
+      f.y() += k * u.y();
+    }
+    const S kd = q * p.drag_coefficient;
+    const S ax = kd * p.face_x * s, ay = kd * p.face_y * s;
+    if ((u.x() > S(0) && (ex & px)) || (u.x() < S(0) && (ex & mx)))
+      f.x() -= ax * std::abs(u.x()) * u.x();
+    if ((u.y() > S(0) && (ex & py)) || (u.y() < S(0) && (ex & my)))
+      f.y() -= ay * std::abs(u.y()) * u.y();
+    // the underside pushes water down; the top pushes it up once the cell is under water
+    if ((u.z() < S(0) && (ex & bottom)) || (u.z() > S(0) && (ex & top) && s >= p.height))
+      f.z() -= kd * p.plan_area * std::abs(u.z()) * u.z();
+    return f;
+  }
+  /// Spin damping of the sphere, on the wet fraction of its cell [N m].
+  [[nodiscard]] Vec3<S> torque(S R, S z, const Vec3<S>& omega) const {
+    return water::spin_torque(p.water_density, p.rotational_drag_coefficient, R,
+                              submerged_height(z) / p.height, omega);
+  }
+  void apply(const BodyState<S>& b, Vec3<S>& f, Vec3<S>& t) const {
+    const S z = b.x.z();
+    if (submerged_height(z) <= S(0)) return;
+    f += force(z, b.v, exposed(b.index));
+    t += torque(b.radius, z, b.omega);
+  }
+  /// Explicit stability: the relaxation rates of the linearised quadratic laws on a fully wet,
+  /// fully exposed cell at `speed` relative to the ground (plus the current), and of the spin
+  /// at speed / R, must stay below 2 / dt.
+  [[nodiscard]] BodyLimit critical_step(const BodyState<S>& b, double speed) const {
+    const double m = static_cast<double>(b.mass), R = static_cast<double>(b.radius);
+    const double rho = static_cast<double>(p.water_density);
+    const double u = speed + static_cast<double>(p.current.norm());
+    const double Ac = static_cast<double>(p.plan_area), H = static_cast<double>(p.height);
+    const double face =
+        std::max({Ac, static_cast<double>(p.face_x) * H, static_cast<double>(p.face_y) * H});
+    const double rate_t = rho *
+                          (static_cast<double>(p.drag_coefficient) * face +
+                           static_cast<double>(p.skin_friction_coefficient) * Ac) *
+                          u / m;
+    return water::drag_step(rate_t, "cell drag", rho,
+                            static_cast<double>(p.rotational_drag_coefficient), R, m, speed);
+  }
+  [[nodiscard]] S potential(const BodyState<S>&) const { return 0; }
+};
+
 /// Gravity, buoyancy and drag of one body of water.
 template <class S = double>
 using Water = BodyForces<S, Gravity<S>, Buoyancy<S>, WaterDrag<S>>;
@@ -273,7 +442,13 @@ struct WaterParams {
   S drag_coefficient = S(0.8);             ///< C_d [-]
   S rotational_drag_coefficient = S(0.1);  ///< C_r [-]
   Vec3<S> current = Vec3<S>::Zero();       ///< water velocity [m/s]
+  S skin_friction_coefficient = S(0.004);  ///< C_w of CellDrag [-] (unused by WaterDrag)
 };
+
+/// Gravity, and the buoyancy and drag of the lattice cells a floating sheet's spheres stand
+/// for (physics.md 6): a sheet with the mass, draft, hydrostatic stiffness and drag of a plate.
+template <class S = double>
+using CellWater = BodyForces<S, Gravity<S>, CellBuoyancy<S>, CellDrag<S>>;
 
 /// Consistent gravity + buoyancy + drag (validated by each force's constructor).
 template <class S = double>
@@ -284,6 +459,29 @@ template <class S = double>
   return Water<S>(grav, Buoyancy<S>({w.water_density, w.g, w.level}),
                   WaterDrag<S>({w.water_density, w.drag_coefficient, w.rotational_drag_coefficient,
                                 w.current, w.level}));
+}
+
+/// Consistent gravity + cell buoyancy + cell drag for cells of plan area A_c, height H_c and
+/// face widths (pack::sheet_cell), with the skin-friction coefficient C_w.
+template <class S = double>
+[[nodiscard]] CellWater<S> make_cell_water(const WaterParams<S>& w, S plan_area, S height, S face_x,
+                                           S face_y) {
+  require_non_negative("water g", static_cast<double>(w.g));
+  Gravity<S> grav;
+  grav.g = Vec3<S>(0, 0, -w.g);
+  typename CellDrag<S>::params dp;
+  dp.water_density = w.water_density;
+  dp.skin_friction_coefficient = w.skin_friction_coefficient;
+  dp.drag_coefficient = w.drag_coefficient;
+  dp.rotational_drag_coefficient = w.rotational_drag_coefficient;
+  dp.current = w.current;
+  dp.level = w.level;
+  dp.plan_area = plan_area;
+  dp.height = height;
+  dp.face_x = face_x;
+  dp.face_y = face_y;
+  return CellWater<S>(grav, CellBuoyancy<S>({w.water_density, w.g, w.level, plan_area, height}),
+                      CellDrag<S>(dp));
 }
 
 /// Draft of a floating sheet of thickness h [m]: h rho_i / rho_w (Archimedes); the sheet's
@@ -324,5 +522,6 @@ static_assert(BodyForcePolicy<Buoyancy<double>, double>);
 static_assert(BodyForcePolicy<WaterDrag<double>, double>);
 static_assert(BodyForcePolicy<Water<double>, double>);
 static_assert(BodyForcePolicy<Water<float>, float>);
+static_assert(BodyForcePolicy<CellWater<double>, double>);
 
 }  // namespace icedem

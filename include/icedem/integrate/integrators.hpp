@@ -29,12 +29,18 @@ inline void rotate_orientation(Eigen::Quaternion<S>& q, const Vec3<S>& w, S dt) 
 }
 
 /// Kicks a free particle's velocity and spin with its (damped) loads; returns the damping work.
+/// A guided particle keeps its prescribed horizontal velocity (the damping sees its vertical
+/// motion and spin only).
 template <class S, class D>
 ICEDEM_INLINE double kick(ParticleStore<S>& p, index_t i, S h, const D& damping, KickPart part) {
   Vec3<S> v = p.v.col(i), w = p.omega.col(i);
+  const bool guided = p.motion[static_cast<std::size_t>(i)] == Motion::guided;
+  Vec3<S> f = p.f.col(i);
+  if (guided) f.x() = f.y() = S(0);
   const double wd =
-      damping.kick(v, Vec3<S>(p.f.col(i)), p.inv_mass[i], p.mass[i], h, part) +
+      damping.kick(v, f, p.inv_mass[i], p.mass[i], h, part) +
       damping.kick(w, Vec3<S>(p.torque.col(i)), p.inv_inertia[i], p.inertia(i), h, part);
+  if (guided) v.x() = p.v(0, i), v.y() = p.v(1, i);
   p.v.col(i) = v;
   p.omega.col(i) = w;
   return wd;
@@ -46,7 +52,7 @@ ICEDEM_INLINE double kick_drift(ParticleStore<S>& p, index_t i, S h, KickPart pa
                                 bool orient, const D& damping) {
   const Motion m = p.motion[static_cast<std::size_t>(i)];
   if (m == Motion::fixed) return 0.0;
-  const double w = m == Motion::free ? kick(p, i, h, damping, part) : 0.0;
+  const double w = integrated(m) ? kick(p, i, h, damping, part) : 0.0;
   p.x.col(i) += p.v.col(i) * dt;
   if (orient)
     rotate_orientation(p.orientation[static_cast<std::size_t>(i)], Vec3<S>(p.omega.col(i)), dt);
@@ -76,7 +82,7 @@ struct VelocityVerlet {
     const double w =
         parallel_sum(n >= parallel_threshold, 0, n, 0.0, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
           const auto i = static_cast<index_t>(ii);
-          return p.motion[static_cast<std::size_t>(i)] == Motion::free
+          return integrated(p.motion[static_cast<std::size_t>(i)])
                      ? detail::kick(p, i, S(0.5) * dt, damping, KickPart::second_half)
                      : 0.0;
         });

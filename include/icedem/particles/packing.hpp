@@ -86,21 +86,53 @@ inline long count_along(double L, double d, double step, double offset = 0.0) {
 /// its plan area per sphere in a layer and the layer pitch. Their product is the volume per
 /// sphere, d^3 / phi with the solid fraction phi: pi / 6 (simple cubic), pi / (3 sqrt 2) (fcc,
 /// hcp).
+///
+/// face_x and face_y are the widths of the vertical faces a sphere on a straight edge of one
+/// layer exposes, normal to x and to y: the edge length per exposed sphere, with a sphere
+/// exposed on a face when none of its bonds points within acos(0.6) = 53 deg of the face's
+/// normal (CellDrag, forces/water.hpp). Simple cubic: d, d (every edge sphere). hcp (rows along
+/// x): an x edge exposes the end of every row (rows d sqrt(3) / 2 apart; the 60-degree bonds
+/// do not cover), a y edge every sphere of its outer row (d apart). fcc (cubic axes along x, y,
+/// z; sites at (i, j, k) d / sqrt 2 with i + j + k even): the spheres of the outermost lattice
+/// plane are exposed, one per 2 (d / sqrt 2) = sqrt 2 d of edge in each layer; the plane behind
+/// it is covered by its 45-degree bonds.
 struct LatticeCell {
   double plan_area;  ///< [m^2]
   double height;     ///< layer pitch [m]
+  double face_x;     ///< edge length per exposed sphere on an edge normal to x [m]
+  double face_y;     ///< the same on an edge normal to y [m]
   [[nodiscard]] double volume() const { return plan_area * height; }
 };
 inline LatticeCell cell(Lattice l, double d) {
   require_positive("lattice cell diameter", d);
   switch (l) {
     case Lattice::simple_cubic:
-      return {d * d, d};
+      return {d * d, d, d, d};
     case Lattice::fcc:  // cubic cell a = sqrt 2 d, 2 sites per a^2 layer, layers a / 2 apart
-      return {d * d, d / std::sqrt(2.0)};
+      return {d * d, d / std::sqrt(2.0), std::sqrt(2.0) * d, std::sqrt(2.0) * d};
     default:  // hcp: rows d apart, row pitch d sqrt(3) / 2, layers d sqrt(2/3) apart
-      return {d * d * std::sqrt(3.0) / 2.0, d * std::sqrt(2.0 / 3.0)};
+      return {d * d * std::sqrt(3.0) / 2.0, d * std::sqrt(2.0 / 3.0), d * std::sqrt(3.0) / 2.0, d};
   }
+}
+
+/// Layers of spheres box() lays through a thickness h (at least one).
+inline long layers_through(Lattice l, double d, double h) {
+  require_positive("layers_through diameter", d);
+  require(h >= d * (1 - 1e-9), "layers_through thickness", h, ">= the particle diameter");
+  return std::max(1L, detail::count_along(h, d, cell(l, d).height));
+}
+
+/// The cell a sphere of a level-ice sheet of thickness h stands for: the lattice's plan area and
+/// faces, and the height h / layers, so that the cells of a column add up to the ice thickness
+/// (mass per area rho_i h, buoyancy to the draft rho_i h / rho_w). For simple cubic with h a
+/// multiple of d the cells are centred on their spheres and tile the sheet exactly; for fcc and
+/// hcp the layer pitch differs from h / layers, so neighbouring layers' cells overlap (or leave
+/// gaps) by the difference: the totals stay exact, the hydrostatic stiffness is exact while the
+/// waterline crosses one layer's cell only.
+inline LatticeCell sheet_cell(Lattice l, double d, double h) {
+  LatticeCell c = cell(l, d);
+  c.height = h / static_cast<double>(layers_through(l, d, h));
+  return c;
 }
 
 /// An upper bound on the number of lattice sites box(spec) makes, computed without making them

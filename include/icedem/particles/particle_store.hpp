@@ -15,7 +15,15 @@ enum class Motion : std::uint8_t {
   free = 0,    ///< integrated from its forces
   fixed = 1,   ///< never moves (v = omega = 0)
   driven = 2,  ///< moves with its prescribed (constant) velocity and angular velocity
+  guided = 3,  ///< horizontal velocity (x, y) prescribed; vertical motion and spin integrated
+               ///< from its loads (a far-field edge that pushes a floating sheet but leaves
+               ///< heave and pitch free)
 };
+
+/// Whether the integrator moves the particle from its loads (in at least one direction).
+[[nodiscard]] constexpr bool integrated(Motion m) noexcept {
+  return m == Motion::free || m == Motion::guided;
+}
 
 /// Structure of arrays of spheres. One Eigen 3xN matrix per vector field; orientation
 /// quaternions exist only when enable_orientation() was called (a policy that needs them asks).
@@ -90,6 +98,26 @@ class ParticleStore {
     omega.col(i) = ang;
     inv_mass[i] = 0;
     inv_inertia[i] = 0;
+  }
+  /// Prescribes the horizontal velocity (vx, vy) of particle i; its vertical velocity and its
+  /// spin stay free (integrated from its loads), starting from `vz` and zero spin.
+  void set_guided(index_t i, S vx, S vy, S vz = 0) {
+    require_finite("guided velocity x", static_cast<double>(vx));
+    require_finite("guided velocity y", static_cast<double>(vy));
+    require_finite("guided velocity z", static_cast<double>(vz));
+    motion[idx(i)] = Motion::guided;
+    v.col(i) = Vec3<S>(vx, vy, vz);
+    inv_mass[i] = S(1) / mass[i];
+    inv_inertia[i] = S(1) / inertia(i);
+  }
+  /// Sets the mass of particle i (e.g. the mass of the lattice cell it stands for, physics.md
+  /// 6) and its inverse mass and inertia to match its motion.
+  void set_mass(index_t i, S m) {
+    require_positive("particle mass", static_cast<double>(m));
+    mass[i] = m;
+    const bool moves = integrated(motion[idx(i)]);
+    inv_mass[i] = moves ? S(1) / m : S(0);
+    inv_inertia[i] = moves ? S(1) / inertia(i) : S(0);
   }
   void set_free(index_t i) {
     motion[idx(i)] = Motion::free;

@@ -3,10 +3,11 @@
 // multi-leg programs share, as library calls.
 //
 // - LevelIce: the ice, the water, the bonds, the contacts and the numerics of a floating sheet;
-// - floating_sheet(): a level-ice sheet in floating equilibrium, drifting at v, its upstream
-//   column velocity-driven (the far ice field);
+// - floating_sheet(): a level-ice sheet of cells (mass, buoyancy and drag of the lattice cell
+//   each sphere stands for) in floating equilibrium, drifting at v, its upstream column guided
+//   (pushed at v, free to heave and pitch: the far ice field);
 // - IceSim / make_ice_sim(): the simulation (ParallelBond + MohrCoulomb, LinearContact, CellList,
-//   Water, VelocityVerlet) with every touching pair bonded; with_damping() picks the null
+//   CellWater, VelocityVerlet) with every touching pair bonded; with_damping() picks the null
 //   damping policy unless local damping is asked for;
 // - ConeGeometry: an upward-breaking cone and the radius a floating sheet meets;
 // - settled_time(), iso_numbers(): when a structure's statistics start, and ISO 19906 for the
@@ -69,17 +70,29 @@ struct LevelIce {
   [[nodiscard]] double contact_radius(const ConeGeometry& c) const {
     return c.contact_radius(h, rho_i, rho_w);
   }
+  /// The cell each sphere of the sheet stands for (physics.md 6): its mass rho_i A_c H_c, its
+  /// buoyancy and its drag are the cell's.
+  [[nodiscard]] pack::LatticeCell cell() const { return pack::sheet_cell(sheet.lattice, d, h); }
+  /// The mass of one sphere of the sheet: its cell's [kg].
+  [[nodiscard]] double particle_mass() const { return rho_i * cell().volume(); }
+  /// The water's gravity, cell buoyancy and cell drag for this sheet.
+  [[nodiscard]] CellWater<double> water() const {
+    const auto c = cell();
+    return make_cell_water(wp, c.plan_area, c.height, c.face_x, c.face_y);
+  }
 };
 
 using IceBond = ParallelBond<double, MohrCoulomb<double>>;
 template <class Damping>
-using IceSim = Simulation<double, LinearContact<double>, IceBond, CellList, Water<double>, Damping,
-                          VelocityVerlet>;
+using IceSim = Simulation<double, LinearContact<double>, IceBond, CellList, CellWater<double>,
+                          Damping, VelocityVerlet>;
 
 /// The sheet: level ice of length x width, its downstream edge at x_front, centred on y_centre,
-/// in floating equilibrium (bisection on the vertical offset until the spheres' buoyancy equals
-/// their weight: exact for the discrete sheet, not just h rho_i / rho_w), drifting at v along +x,
-/// its upstream column (x < x_min + d / 2) velocity-driven. *driven receives that column's size.
+/// each sphere with its cell's mass (LevelIce::cell()), in floating equilibrium (bisection on
+/// the vertical offset until the cells' buoyancy equals their weight: exact for the discrete
+/// sheet), drifting at v along +x. Its upstream column (x < x_min + d / 2) is guided: held at
+/// the drift speed horizontally, free to heave and pitch (the far ice field pushes, it does not
+/// clamp). *driven receives that column's size.
 inline ParticleStore<double> floating_sheet(const LevelIce& s, double x_front, double y_centre,
                                             double length, double width,
                                             index_t* driven = nullptr) {
@@ -93,13 +106,15 @@ inline ParticleStore<double> floating_sheet(const LevelIce& s, double x_front, d
   ParticleStore<double> ps;
   ps.append(pk.positions, pk.radii, s.rho_i);
   ps.x.row(1).array() += y_centre;
+  const double m = s.particle_mass();
+  for (index_t i = 0; i < ps.size(); ++i) ps.set_mass(i, m);
   {
-    const Buoyancy<double> b({s.rho_w, standard_gravity, 0.0});
-    double weight = 0;
-    for (index_t i = 0; i < ps.size(); ++i) weight += ps.mass[i] * standard_gravity;
+    const auto w = s.water();
+    const auto& b = std::get<CellBuoyancy<double>>(w.forces);
+    const double weight = m * static_cast<double>(ps.size()) * s.wp.g;
     auto lift = [&](double dz) {
       double f = 0;
-      for (index_t i = 0; i < ps.size(); ++i) f += b.force(ps.radius[i], ps.x(2, i) + dz);
+      for (index_t i = 0; i < ps.size(); ++i) f += b.force(ps.x(2, i) + dz);
       return f - weight;
     };
     double lo = -s.h - s.d, hi = s.h + s.d;
@@ -111,12 +126,27 @@ inline ParticleStore<double> floating_sheet(const LevelIce& s, double x_front, d
   for (index_t i = 0; i < ps.size(); ++i) {
     ps.v(0, i) = s.v;  // the whole sheet drifts
     if (ps.x(0, i) < xmin + 0.5 * s.d) {
-      ps.set_driven(i, {s.v, 0, 0});
+      ps.set_guided(i, s.v, 0);
       ++n;
     }
   }
   if (driven) *driven = n;
   return ps;
+}
+
+/// The durations of the scene's contacts (physics.md 7): sphere on sphere (effective mass
+/// m / 2) and sphere on a rigid structure (m), with the cell's mass m.
+struct ContactTimes {
+  double ice_ice = 0, ice_structure = 0;
+  [[nodiscard]] double shortest() const { return std::min(ice_ice, ice_structure); }
+  [[nodiscard]] const char* shortest_mode() const {
+    return ice_structure <= ice_ice ? "ice-structure contact" : "ice-ice contact";
+  }
+};
+inline ContactTimes contact_times(const LevelIce& s) {
+  const double m = s.particle_mass();
+  return {LinearContact<double>(s.ice_ice).contact_time(0.5 * m),
+          LinearContact<double>(s.ice_steel).contact_time(m)};
 }
 
 /// The simulation of a sheet (every touching pair bonded); add the structures to it.
@@ -125,7 +155,7 @@ std::unique_ptr<IceSim<Damping>> make_ice_sim(const LevelIce& s, ParticleStore<d
                                               Damping damping) {
   auto sim = std::make_unique<IceSim<Damping>>(std::move(ps), LinearContact<double>(s.ice_ice),
                                                IceBond(s.bp, MohrCoulomb<double>(s.mc)), CellList{},
-                                               make_water(s.wp), damping, VelocityVerlet{}, s.so);
+                                               s.water(), damping, VelocityVerlet{}, s.so);
   sim->bond_touching();
   return sim;
 }

@@ -10,7 +10,8 @@
 //                              contact stage (unbonded pairs)        (detail/contact_stage.hpp)
 //                              structure stage                       (detail/structure_stage.hpp)
 //                              body forces                           (detail/body_stage.hpp)
-//   4. breakage                the breaks the bond stage found, committed in bond order
+//   4. breakage                the breaks the bond stage found, committed in bond order; their
+//                              loads are withdrawn, so a bond breaks in the step it fails
 //   5. integrate, second part  the integrator's last kick
 //   6. watchdog, checkpoint    non-finite check (detail/watchdog.hpp); the periodic checkpoint
 //                              (sim/checkpoint.hpp)
@@ -248,6 +249,17 @@ class Simulation {
     dirty_ = false;
     if constexpr (bonded) bonds_.prepare_topology(bond_, p_.size());
     skin_ = skin_for(p_.radius);
+    body_topology();
+  }
+  /// Body forces that read the bond list (a cell's exposed faces) hear of every change to it.
+  void body_topology() {
+    if constexpr (requires(Body & b) { b.topology(p_.x, BondListView{}); }) {
+      BondListView v;
+      if constexpr (bonded)
+        v = {bonds_.store.a.data(), bonds_.store.b.data(), bonds_.store.intact.data(),
+             bonds_.store.a.size()};
+      body_.topology(p_.x, v);
+    }
   }
   [[nodiscard]] S skin_for(const ArrayX<S>& radius) const {
     return opt_.skin >= 0 ? static_cast<S>(opt_.skin)
@@ -281,6 +293,7 @@ class Simulation {
     if constexpr (contacts_on)
       contacts_.rebuild(bp_, p_, skin_, [&](index_t i, index_t j) { return skip_bonded(i, j); });
     structures_.rebuild(p_, skin_);
+    body_topology();  // pieces turn: the faces follow the bonds' directions
   }
   /// An intact bond joins i and j and no contact acts beside it.
   [[nodiscard]] bool skip_bonded(index_t i, index_t j) const {
@@ -337,12 +350,16 @@ class Simulation {
   }
 
   /// Breakage: the breaks the bond stage found, in bond order; each pair becomes a contact.
-  void commit_breaks() {
-    if constexpr (bonded)
-      bonds_.commit_breaks(bond_, p_, time_, step_, cracks_, ledger_, [&](index_t a, index_t b) {
-        if constexpr (contacts_on) contacts_.broke(a, b);
-        (void)a, (void)b;
-      });
+  void commit_breaks(S dt) {
+    if constexpr (bonded) {
+      const std::size_t before = cracks_.size();
+      bonds_.commit_breaks(bond_, p_, dt, time_, step_, cracks_, ledger_,
+                           [&](index_t a, index_t b) {
+                             if constexpr (contacts_on) contacts_.broke(a, b);
+                             (void)a, (void)b;
+                           });
+      if (cracks_.size() != before) body_topology();
+    }
   }
 
   void boundary_work(S dt, double w) {
@@ -468,8 +485,8 @@ void ICEDEM_SIMULATION::step(S dt) {
   if constexpr (sync) structures_.move(dt);
   update_broadphase();  // 2. topology / broadphase
   compute_loads(dt);    // 3. bond, contact, structure and body-force stages
+  commit_breaks(dt);    // 4. breakage (the broken bonds' loads come off: they break now)
   if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
-  commit_breaks();                                             // 4. breakage
   const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
   if constexpr (!sync) structures_.move(dt);
   ledger_.dissipated_damping -= r1.damping_work + r2.damping_work;

@@ -87,8 +87,7 @@ template <class S>
 [[nodiscard]] index_t lightest_free(const ParticleStore<S>& p) {
   index_t arg = -1;
   for (index_t i = 0; i < p.size(); ++i)
-    if (p.motion[static_cast<std::size_t>(i)] == Motion::free &&
-        (arg < 0 || p.mass[i] < p.mass[arg]))
+    if (integrated(p.motion[static_cast<std::size_t>(i)]) && (arg < 0 || p.mass[i] < p.mass[arg]))
       arg = i;
   return arg;
 }
@@ -109,7 +108,7 @@ template <class S, class Bond, class Contact, class Body>
     std::vector<double> row(static_cast<std::size_t>(n), 0.0);
     ICEDEM_OMP_FOR(n)
     for (index_t i = 0; i < n; ++i) {
-      if (p.motion[static_cast<std::size_t>(i)] != Motion::free) continue;
+      if (!integrated(p.motion[static_cast<std::size_t>(i)])) continue;
       row[static_cast<std::size_t>(i)] = bond_row(p, model, bonds, i, ModeMask{});
     }
     index_t arg = -1;
@@ -141,7 +140,7 @@ template <class S, class Bond, class Contact, class Body>
   }
   if constexpr (requires { body.critical_step(body_state(p, 0), 0.0); }) {
     for (index_t i = 0; i < n; ++i) {
-      if (p.motion[static_cast<std::size_t>(i)] != Motion::free) continue;
+      if (!integrated(p.motion[static_cast<std::size_t>(i)])) continue;
       const double speed = std::max(guard_speed, static_cast<double>(p.v.col(i).norm()));
       const BodyLimit l = body.critical_step(body_state(p, i), speed);
       if (l.dt < best.dt_crit) best = {l.dt, l.mode, p.id[static_cast<std::size_t>(i)]};

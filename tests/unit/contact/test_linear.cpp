@@ -239,3 +239,52 @@ TEST_CASE("linear contact: non-physical parameters are refused", "[unit][contact
   CHECK_THROWS_WITH(LinearContact<double>(make(1, 1, 0.3, 1.5, false)),
                     Catch::Contains("contact restitution") && Catch::Contains("1.5"));
 }
+
+TEST_CASE("linear contact: contact_time is half a damped period, an upper bound for the clamp",
+          "[unit][contact][linear]") {
+  // The head-on contact m x'' = -k x - c x' (x: overlap), integrated by RK4 at 1e-4 of the
+  // period, ends when x returns to 0 (the attractive law) or when the force k x + c x' reaches
+  // 0 (the clamped law). The damped half period pi / (omega sqrt(1 - zeta^2)) is the first
+  // exactly (RK4's phase error at this step ~1e-12: 1e-8 relative); the clamp ends the contact
+  // earlier, by the phase at which the dashpot's pull equals the spring's push.
+  const double kn = 2e6, m = 0.9;
+  for (const double e : {1.0, 0.8, 0.5}) {
+    for (const bool attract : {true, false}) {
+      const LinearContact<double> law(make(kn, 4e5, 0.3, e, attract));
+      const double w = std::sqrt(kn / m), z = law.zeta, c = 2 * z * std::sqrt(m * kn);
+      const double h = 1e-4 * 2 * pi / w;
+      double x = 0, v = 1, t = 0;
+      auto acc = [&](double xx, double vv) { return -(kn * xx + c * vv) / m; };
+      auto ended = [&](double xx, double vv) { return attract ? xx <= 0 : kn * xx + c * vv <= 0; };
+      for (int i = 0; i < 200000; ++i) {
+        const double k1x = v, k1v = acc(x, v);
+        const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+        const double xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        const double vn = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        if (t > 0 && ended(xn, vn)) {
+          // linear interpolation of the end criterion inside the step: O(h^2) = 1e-8 of t
+          const double g0 = attract ? x : kn * x + c * v, g1 = attract ? xn : kn * xn + c * vn;
+          t += h * g0 / (g0 - g1);
+          break;
+        }
+        x = xn, v = vn, t += h;
+      }
+      INFO("e = " << e << (attract ? ", attractive" : ", clamped") << ": measured " << t
+                  << " s, contact_time " << law.contact_time(m));
+      if (attract || e == 1.0) {
+        CHECK(t == Approx(law.contact_time(m)).epsilon(1e-6));
+      } else {
+        // the clamped contact ends where k x + c x' = 0: tan(omega_d t) = -2 zeta sqrt(1 -
+        // zeta^2) / (1 - 2 zeta^2), i.e. t = (pi - atan(...)) / omega_d, shorter than the half
+        // period by atan(...) / pi (zeta = 0.1: 6.4 %); contact_time is its upper bound
+        const double wd = w * std::sqrt(1 - z * z);
+        const double cut = std::atan2(2 * z * std::sqrt(1 - z * z), 1 - 2 * z * z);
+        CHECK(t == Approx((pi - cut) / wd).epsilon(1e-6));
+        CHECK(t < law.contact_time(m));
+      }
+    }
+  }
+  CHECK_THROWS_WITH(LinearContact<double>().contact_time(0.0), Catch::Contains("m_eff"));
+}

@@ -28,6 +28,18 @@ ParticleStore<double> dyadic_store() {
   return p;
 }
 
+/// n steps of leapfrog (its start, then full steps) or of velocity Verlet, loads held fixed.
+void steps(ParticleStore<double>& s, double dt, int n, bool leap) {
+  for (int i = 0; i < n; ++i) {
+    if (leap) {
+      i == 0 ? Leapfrog{}.start(s, dt, NoDamping{}) : Leapfrog{}.after_forces(s, dt, NoDamping{});
+    } else {
+      VelocityVerlet{}.before_forces(s, dt, NoDamping{});
+      VelocityVerlet{}.after_forces(s, dt, NoDamping{});
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("velocity Verlet: one step under a constant load is the closed form, bitwise",
@@ -85,14 +97,7 @@ TEST_CASE("fixed particles never move, driven ones drift with their velocity, un
   const double dt = 1.0 / 128;
   for (const bool leap : {false, true}) {
     auto s = p;
-    for (int i = 0; i < 10; ++i) {
-      if (leap) {
-        i == 0 ? Leapfrog{}.start(s, dt, NoDamping{}) : Leapfrog{}.after_forces(s, dt, NoDamping{});
-      } else {
-        VelocityVerlet{}.before_forces(s, dt, NoDamping{});
-        VelocityVerlet{}.after_forces(s, dt, NoDamping{});
-      }
-    }
+    steps(s, dt, 10, leap);
     INFO((leap ? "leapfrog" : "velocity Verlet"));
     CHECK(V(s.x.col(0)) == V(0, 0, 0));
     CHECK(V(s.v.col(0)) == V::Zero());
@@ -196,4 +201,53 @@ TEST_CASE("the reported damping work is the sum of the particles' kicks, serial 
   STATIC_REQUIRE(IntegratorFor<VelocityVerlet, double>);
   STATIC_REQUIRE(IntegratorFor<Leapfrog, float>);
   STATIC_REQUIRE(!IntegratorFor<int, double>);
+}
+
+TEST_CASE("guided particles keep their horizontal velocity, heave and spin follow their loads",
+          "[unit][integrate]") {
+  // A guided particle (the far-field edge of a floating sheet) under a load with horizontal
+  // and vertical parts and a torque: x and y drift at the prescribed velocity whatever the
+  // load, z and the spin are kicked as a free particle's are (the free twin beside it is the
+  // control). Dyadic numbers: exact.
+  ParticleStore<double> p;
+  p.add({0, 0, 0}, 0.5, 1000);
+  p.add({5, 0, 0}, 0.5, 1000);
+  for (index_t i = 0; i < 2; ++i) {
+    p.mass[i] = 2.0;
+    p.inv_mass[i] = 0.5;
+    p.inv_inertia[i] = 4.0;
+  }
+  p.set_guided(0, 0.5, -0.25);
+  CHECK(p.motion[0] == Motion::guided);
+  CHECK(p.inv_mass[0] == 0.5);  // it keeps its mass for the vertical motion
+  CHECK(p.inv_inertia[0] == Approx(1 / p.inertia(0)).epsilon(1e-15));
+  p.inv_inertia[0] = 4.0;  // the twin's (dyadic) inertia again
+  p.v.col(1) = V(0.5, -0.25, 0);
+  p.f.col(0) = p.f.col(1) = V(8.0, -4.0, 2.0);
+  p.torque.col(0) = p.torque.col(1) = V(1.0, 0.5, -2.0);
+  const double dt = 1.0 / 64;
+  for (const bool leap : {false, true}) {
+    auto s = p;
+    steps(s, dt, 8, leap);
+    INFO((leap ? "leapfrog" : "velocity Verlet"));
+    CHECK(s.v(0, 0) == 0.5);
+    CHECK(s.v(1, 0) == -0.25);
+    CHECK(s.x(0, 0) == 8 * 0.5 * dt);
+    CHECK(s.x(1, 0) == -8 * 0.25 * dt);
+    // vertical motion and spin: the free twin's
+    CHECK(s.v(2, 0) == s.v(2, 1));
+    CHECK(s.x(2, 0) == s.x(2, 1));
+    CHECK(V(s.omega.col(0)) == V(s.omega.col(1)));
+    CHECK(s.v(2, 0) != 0);
+    // the twin is kicked horizontally (the control)
+    CHECK(s.v(0, 1) != 0.5);
+  }
+  // set_guided validates its velocity; set_mass keeps the inverse mass of a moving particle
+  CHECK_THROWS_WITH(p.set_guided(1, std::nan(""), 0), Catch::Contains("guided velocity x"));
+  p.set_mass(0, 4.0);
+  CHECK(p.inv_mass[0] == 0.25);
+  p.set_fixed(1);
+  p.set_mass(1, 4.0);
+  CHECK(p.inv_mass[1] == 0);
+  CHECK_THROWS_WITH(p.set_mass(0, -1.0), Catch::Contains("particle mass"));
 }

@@ -1,9 +1,9 @@
-// The level-ice scene (scene/level_ice.hpp): floating_sheet() puts a small sheet in floating
-// equilibrium (the spheres' buoyancy, summed independently, equals their weight), with its
-// downstream edge at x_front and centred on y_centre, drifting at v, the upstream column driven
-// and counted; ConeGeometry::contact_radius is the cone profile's radius at the sheet's draft;
-// settled_time and sample_interval are their closed forms; iso_numbers is iso::croasdale /
-// iso::ralston / the IEC band called directly with the same inputs.
+// The level-ice scene (scene/level_ice.hpp): floating_sheet() puts a small sheet of cells in
+// floating equilibrium (the cells' buoyancy, summed independently, equals their weight; the
+// draft is the plate's), with its downstream edge at x_front and centred on y_centre, drifting
+// at v, the upstream column guided and counted; ConeGeometry::contact_radius is the cone profile's
+// radius at the sheet's draft; settled_time and sample_interval are their closed forms; iso_numbers
+// is iso::croasdale / iso::ralston / the IEC band called directly with the same inputs.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <icedem/scene/level_ice.hpp>
@@ -23,30 +23,44 @@ LevelIce small_ice() {
 
 }  // namespace
 
-TEST_CASE("floating_sheet: buoyancy = weight, edges placed, drifting, upstream column driven",
-          "[unit][scene][level_ice]") {
+TEST_CASE(
+    "floating_sheet: cells' buoyancy = weight, plate draft, edges placed, drifting, "
+    "upstream column guided",
+    "[unit][scene][level_ice]") {
   const auto s = small_ice();
   index_t driven = -1;
   const double x_front = 2.0, y_centre = -0.7, length = 0.5, width = 0.3;
   const auto ps = floating_sheet(s, x_front, y_centre, length, width, &driven);
   // a simple cubic sheet of 5 x 3 x 2 spheres of d = 0.1 m
   REQUIRE(ps.size() == 30);
-  // floating equilibrium: the sum of the spheres' buoyancy (cap volumes, physics.md 6) against
-  // their weight. The bisection runs 100 halvings of a 0.6 m bracket: the offset is exact to
-  // round-off, and the sums of 30 terms carry ~1e-15 each, so 1e-9 relative is generous
-  const Buoyancy<double> b({s.rho_w, standard_gravity, 0.0});
+  // each sphere has its cell's mass: d^2 x h / 2 of ice (physics.md 6), so the sheet has the
+  // mass of a plate of its plan area, 0.5 x 0.3 x 0.2 m of ice (a product of three roundings)
+  const auto c = s.cell();
+  CHECK(c.plan_area == Approx(s.d * s.d).epsilon(1e-15));
+  CHECK(c.height == Approx(s.h / 2).epsilon(1e-15));
+  double mass = 0;
+  for (index_t i = 0; i < ps.size(); ++i) {
+    CHECK(ps.mass[i] == Approx(s.rho_i * s.d * s.d * s.h / 2).epsilon(1e-15));
+    mass += ps.mass[i];
+  }
+  CHECK(mass == Approx(s.rho_i * length * width * s.h).epsilon(1e-14));
+  // floating equilibrium: the cells' buoyancy (prisms, CellBuoyancy) against their weight. The
+  // bisection runs 100 halvings of a 0.6 m bracket: the offset is exact to round-off, and the
+  // sums of 30 terms carry ~1e-15 each, so 1e-9 relative is generous
+  const CellBuoyancy<double> b({s.rho_w, standard_gravity, 0.0, c.plan_area, c.height});
   double weight = 0, lift = 0;
   for (index_t i = 0; i < ps.size(); ++i) {
     weight += static_cast<double>(ps.mass[i]) * standard_gravity;
-    lift += b.force(ps.radius[i], ps.x(2, i));
+    lift += b.force(ps.x(2, i));
   }
   CHECK(lift == Approx(weight).epsilon(1e-9));
-  // packed with its top at z = 0 the sheet would be fully submerged (lift 1025 / 920 of the
-  // weight); afloat it is partly dry and keeps its thickness h
+  // the cells tile the column, so the sheet floats as a plate: its underside (the bottom cells'
+  // lower faces) at the draft h rho_i / rho_w below the surface, to the bisection's round-off
+  const double bottom_cells = ps.x.row(2).minCoeff() - 0.5 * c.height;
+  CHECK(bottom_cells == Approx(-s.h * s.rho_i / s.rho_w).epsilon(1e-9));
+  // the spheres keep the thickness h
   const double top = (ps.x.row(2).array() + ps.radius.transpose()).maxCoeff();
   const double bottom = (ps.x.row(2).array() - ps.radius.transpose()).minCoeff();
-  CHECK(top > 0);
-  CHECK(bottom < 0);
   CHECK(top - bottom == Approx(s.h).epsilon(1e-12));
   // the downstream edge at x_front, the upstream one a length behind, centred on y_centre
   const double xmax = (ps.x.row(0).array() + ps.radius.transpose()).maxCoeff();
@@ -54,8 +68,8 @@ TEST_CASE("floating_sheet: buoyancy = weight, edges placed, drifting, upstream c
   CHECK(xmax == Approx(x_front).epsilon(1e-12));
   CHECK(xmin_edge == Approx(x_front - length).epsilon(1e-12));
   CHECK(ps.x.row(1).mean() == Approx(y_centre).epsilon(1e-12));
-  // the drift and the driven column: x < xmin + d / 2, i.e. the 3 x 2 spheres of the first
-  // column
+  // the drift and the guided column (x < xmin + d / 2, the 3 x 2 spheres of the first column):
+  // pushed at v horizontally, with mass and inertia for the heave and pitch it is free to make
   const double xmin = ps.x.row(0).minCoeff();
   index_t n = 0;
   for (index_t i = 0; i < ps.size(); ++i) {
@@ -64,11 +78,10 @@ TEST_CASE("floating_sheet: buoyancy = weight, edges placed, drifting, upstream c
     CHECK(ps.v(1, i) == 0);
     CHECK(ps.v(2, i) == 0);
     const bool upstream = ps.x(0, i) < xmin + 0.5 * s.d;
-    CHECK((m == Motion::driven) == upstream);
-    if (upstream) {
-      ++n;
-      CHECK(ps.inv_mass[i] == 0);
-    }
+    CHECK((m == Motion::guided) == upstream);
+    if (!upstream) CHECK(m == Motion::free);
+    CHECK(ps.inv_mass[i] == Approx(1 / ps.mass[i]).epsilon(1e-15));
+    if (upstream) ++n;
   }
   CHECK(n == 6);
   CHECK(driven == n);
@@ -76,21 +89,23 @@ TEST_CASE("floating_sheet: buoyancy = weight, edges placed, drifting, upstream c
   CHECK(floating_sheet(s, x_front, y_centre, length, width).size() == 30);
 }
 
-TEST_CASE("floating_sheet: equilibrium also for a lighter and a thicker sheet",
+TEST_CASE("floating_sheet: plate draft also for a lighter and a thicker sheet",
           "[unit][scene][level_ice]") {
   for (const auto& [rho_i, h] : {std::pair{500.0, 0.2}, std::pair{920.0, 0.3}}) {
     auto s = small_ice();
     s.rho_i = rho_i;
     s.h = h;
     const auto ps = floating_sheet(s, 0.0, 0.0, 0.4, 0.2);
-    const Buoyancy<double> b({s.rho_w, standard_gravity, 0.0});
+    const auto c = s.cell();
+    const CellBuoyancy<double> b({s.rho_w, standard_gravity, 0.0, c.plan_area, c.height});
     double weight = 0, lift = 0;
     for (index_t i = 0; i < ps.size(); ++i) {
       weight += static_cast<double>(ps.mass[i]) * standard_gravity;
-      lift += b.force(ps.radius[i], ps.x(2, i));
+      lift += b.force(ps.x(2, i));
     }
     INFO("rho_i = " << rho_i << ", h = " << h);
     CHECK(lift == Approx(weight).epsilon(1e-9));
+    CHECK(ps.x.row(2).minCoeff() - 0.5 * c.height == Approx(-h * rho_i / s.rho_w).epsilon(1e-9));
   }
 }
 

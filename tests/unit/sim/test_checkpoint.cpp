@@ -128,16 +128,17 @@ std::string load_error(Sim& sim, std::string bytes) {
 
 TEST_CASE("checkpoint: a restarted crush continues bitwise identically (velocity Verlet)",
           "[unit][checkpoint]") {
-  // 520 steps of the tilted press: contact at ~step 170, bonds break from ~step 250 on, ~30
-  // contacts between fragments and both plates from then on. Stops before the first contact,
-  // in the middle of the fragmentation (twice in a row) and near the end.
-  check_restart<double, VelocityVerlet>({150, 300, 301, 420}, 520);
+  // 500 steps of the tilted press: contact at ~step 170, bonds break from ~step 250 on, ~30
+  // contacts between fragments and both plates until ~step 520, when the fragments (breaking
+  // in the step they fail since issue 15) fly apart. Stops before the first contact, in the
+  // middle of the fragmentation (twice in a row) and near the end.
+  check_restart<double, VelocityVerlet>({150, 300, 301, 420}, 500);
 }
 
 TEST_CASE("checkpoint: a restarted crush continues bitwise identically (leapfrog, float)",
           "[unit][checkpoint]") {
-  check_restart<double, Leapfrog>({1, 300}, 520);  // step 1: the staggered start is behind us
-  check_restart<float, VelocityVerlet>({300}, 520);
+  check_restart<double, Leapfrog>({1, 300}, 500);  // step 1: the staggered start is behind us
+  check_restart<float, VelocityVerlet>({300}, 500);
 }
 
 TEST_CASE("checkpoint: a checkpoint before the first step restarts too", "[unit][checkpoint]") {

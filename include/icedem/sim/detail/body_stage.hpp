@@ -40,11 +40,15 @@ void accumulate_boundary_work(const Body& body, const ParticleStore<S>& p,
   const double h = static_cast<double>(dt) * w;
   double wd = 0, wb = 0;
   for (index_t i = 0; i < p.size(); ++i) {
-    if (p.motion[static_cast<std::size_t>(i)] == Motion::driven) {
+    const Motion m = p.motion[static_cast<std::size_t>(i)];
+    if (m == Motion::driven) {
       // the agent holds the particle on its path against every load on it (the potential of
       // conservative body forces is in the ledger's potential term)
       wd -=
           static_cast<double>(p.f.col(i).dot(p.v.col(i)) + p.torque.col(i).dot(p.omega.col(i))) * h;
+    } else if (m == Motion::guided) {
+      // a guided particle is held on its horizontal path only
+      wd -= static_cast<double>(p.f(0, i) * p.v(0, i) + p.f(1, i) * p.v(1, i)) * h;
     }
     if constexpr (!Body::conservative) {
       if (p.motion[static_cast<std::size_t>(i)] != Motion::fixed) {

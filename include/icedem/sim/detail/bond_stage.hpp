@@ -196,8 +196,14 @@ class BondStage {
   /// Applies the breaks compute() marked, in bond order: a crack-log entry each (the model
   /// says how it failed and what it held), the ledger, the bond's loads released; broke(a, b)
   /// is told each pair (it becomes a contact candidate).
+  ///
+  /// A model with withdraw() has the broken bond's loads taken off the particles (the break acts
+  /// in this step). Velocity Verlet books a load's work over a step by the trapezoid rule, half
+  /// with the old load and half with the new: withdrawing the new one leaves its half,
+  /// dt / 2 x its power at the half-step velocities, out of the kinetic energy, so the ledger
+  /// books it with the energy the break releases (the crack log keeps the bond's own energy).
   template <class F>
-  void commit_breaks(const Bond& model, const ParticleStore<S>& p, double time, std::int64_t step,
+  void commit_breaks(const Bond& model, ParticleStore<S>& p, S dt, double time, std::int64_t step,
                      CrackLog& cracks, EnergyLedger& ledger, F&& broke) {
     if (pending_count_ == 0) return;
     for (index_t k = 0; k < store.size(); ++k) {
@@ -211,9 +217,13 @@ class BondStage {
       cracks.add({time + 0.0, step + 1, p.id[static_cast<std::size_t>(a)],
                   p.id[static_cast<std::size_t>(b)], xc.template cast<double>(), br.mode, br.term,
                   br.ratio, br.energy});
-      ledger.released_by_breaks += br.energy;
+      double released = br.energy;
       store.intact[static_cast<std::size_t>(k)] = 0;
       broke(a, b);
+      // the break acts in this step: its loads come off the particles before the last kick
+      if constexpr (requires { model.withdraw(store, p, k); })
+        released += 0.5 * static_cast<double>(dt) * model.withdraw(store, p, k);
+      ledger.released_by_breaks += released;
       model.release(store, k);
       pending_[static_cast<std::size_t>(k)] = 0;
     }

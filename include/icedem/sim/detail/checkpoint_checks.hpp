@@ -87,8 +87,9 @@ template <class S>
 void check_particles(io::ckpt::Section& ps, const ParticleStore<S>& np, id_t next_id) {
   const auto n = static_cast<std::size_t>(np.size());
   for (std::size_t i = 0; i < n; ++i)
-    if (static_cast<std::uint8_t>(np.motion[i]) > 2)
-      ps.fail("motion flag of particle " + std::to_string(i), "0, 1 or 2",
+    if (static_cast<std::uint8_t>(np.motion[i]) > 3)
+      ps.fail("motion flag of particle " + std::to_string(i),
+              "0, 1, 2 or 3 (free, fixed, driven, guided)",
               std::to_string(static_cast<unsigned>(np.motion[i])));
   std::vector<id_t> ids = np.id;
   std::sort(ids.begin(), ids.end());
