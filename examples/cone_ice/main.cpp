@@ -10,6 +10,7 @@
 // (scene/level_ice.hpp); this program reads the options, runs it and reports.
 #include <cmath>
 #include <filesystem>
+#include <icedem/analysis/statistics.hpp>
 #include <iostream>
 #include <string>
 
@@ -19,6 +20,140 @@
 using namespace icedem;
 namespace fs = std::filesystem;
 
+namespace {
+
+/// What one seed's run reports to the ensemble.
+struct SeedResult {
+  std::vector<double> peaks;  ///< the event peaks of F_x [N]
+  double mean_fx = 0, max_fx = 0, mean_peak = 0;
+  std::uint64_t seed = 0;
+};
+
+/// One run of the scene: the simulation, its records, plot and summary in sc.out.
+int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, SeedResult& res) {
+  return scene::with_damping(sc.damping, [&](auto damping) -> int {
+    // the gap is measured from the widest part of the cone the sheet can touch
+    auto sim = scene::make_ice_sim(
+        sc, scene::floating_sheet(sc, -sc.r_contact() - sc.gap, 0, Ls, W), damping);
+    using Sim = std::decay_t<decltype(*sim)>;
+    const auto shape = sc.cone.at(0, 0);
+    const std::size_t cone = sim->add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+    const auto plan = cli::plan_steps(sc, *sim, sc.duration);
+    load::LoadRecorder rec({cone}, {sc.out / "loads.csv"});
+    scene::RunResult run;
+    // --checkpoint-every / --restart (docs/checkpoint.md): the checkpoint carries the
+    // configuration and the record so far, so a restarted run reports the whole run
+    const std::int64_t start =
+        cli::apply_checkpointing(o, *sim, sc.out, cli::ice_configuration(o, Ls, W), [&] {
+          cli::Payload p;
+          p.put("recorder", rec.state());
+          p.put("run", run.state());
+          return p.str();
+        });
+    if (start > 0) cli::restore_records(sim->restored_payload(), rec, run);
+    if (!sc.quiet)
+      cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
+                  << sim->bonds().size() << " bonds, " << plan.describe()
+                  << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
+                  << "\n";
+    io::FrameSeries<Sim> frames(sc.out, sc.vtk_every, *sim, start > 0);
+    if (sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
+    cli::start_log();
+    scene::run_recorded(*sim, plan.steps, plan.dt.dt, plan.every, rec, &frames,
+                        cli::ice_progress<Sim>(sc, plan, "cone", cone), run, start > 0);
+
+    // the statistics leave out the first impact of the square-cut edge (the sheet's first
+    // 2 h of travel): it is an artefact of the start, not a breaking cycle
+    const double t_settled = scene::settled_time(sc, sc.gap);
+    const auto sx = load::analyse_breaking(rec.time(), rec.series(0).fx, t_settled, sc.h, sc.v);
+    // vertical load as a magnitude: the ice pushes an upward-breaking cone down
+    const auto sz =
+        load::analyse_breaking(rec.time(), rec.series(0).fz, t_settled, sc.h, sc.v, true);
+    const auto& b = sim->bonds();
+    const auto pieces = load::broken_pieces(sim->particles().size(), b.a, b.b, b.intact,
+                                            std::floor(sc.h / sc.d + 1e-9), sc.d);
+    const auto& iso = sc.iso;  // (checked before the run)
+    const auto& cr = iso.croasdale;
+    const auto& ra = iso.ralston;
+    const double f_break = sx.frequency_peaks > 0 ? sx.frequency_peaks : sx.frequency_spectrum;
+
+    cli::Json j;
+    j.set("peak_force_x_n", sx.max);
+    j.set("mean_force_x_n", sx.mean);
+    j.set("mean_peak_force_x_n", sx.mean_peak);
+    // 95 % intervals: the mean peak over the events (independent failures), the mean load by
+    // batch means over blocks of one breaking period (its correlation time; 7 h / v, the
+    // breaking length of the JZ20-2 cones, until the record has two events)
+    std::vector<double> event_peaks;
+    for (const auto& pk : sx.peaks) event_peaks.push_back(pk.value);
+    const auto ci_peak = load::mean_ci95(event_peaks);
+    const double period = sx.mean_period > 0 ? sx.mean_period : 7 * sc.h / sc.v;
+    const auto ci_mean = load::record_mean_ci95(rec.time(), rec.series(0).fx, t_settled, period);
+    j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
+    j.set_or_na("mean_force_x_ci95_n", ci_mean.half_width);
+    j.set("mean_force_x_blocks", ci_mean.n);
+    j.set("peak_events", static_cast<std::size_t>(sx.peaks.size()));
+    j.set("peak_force_z_n", sz.max);   // |F_z|
+    j.set("mean_force_z_n", sz.mean);  // mean |F_z|
+    j.set("mean_peak_force_z_n", sz.mean_peak);
+    j.set("breaking_frequency_hz", f_break);
+    j.set("breaking_frequency_spectrum_hz", sx.frequency_spectrum);
+    j.set("breaking_period_s", sx.mean_period);
+    if (sc.no_iso) {
+      for (const char* k :
+           {"iec_frequency_band_low_hz", "iec_frequency_band_high_hz", "iso_croasdale_n",
+            "iso_croasdale_breaking_n", "iso_ralston_n", "iso_ralston_breaking_n",
+            "mean_peak_over_croasdale", "mean_peak_over_ralston"})
+        j.set_na(k);
+    } else {
+      j.set("iec_frequency_band_low_hz", iso.band.f_min);
+      j.set("iec_frequency_band_high_hz", iso.band.f_max);
+      j.set("iso_croasdale_n", cr.H);
+      j.set("iso_croasdale_breaking_n", cr.H_B);
+      j.set("iso_ralston_n", ra.H);
+      j.set("iso_ralston_breaking_n", ra.H_B);
+      j.set("mean_peak_over_croasdale", cr.H > 0 ? sx.mean_peak / cr.H : 0.0);
+      j.set("mean_peak_over_ralston", ra.H > 0 ? sx.mean_peak / ra.H : 0.0);
+    }
+    j.set("mean_peak_per_sigma_f_h2", sx.mean_peak / (sc.sigma_f * sc.h * sc.h));
+    j.set("broken_pieces", pieces.count);
+    j.set("mean_piece_size_m", pieces.mean_size_m);
+    cli::put_energy(j, run.energy_end, run.energy_start, run.energy_balance_error);
+    j.set("statistics_from_s", t_settled);
+    j.set("sheet_length_m", Ls);
+    j.set("sheet_width_m", W);
+    j.set("flexural_strength_pa", sc.sigma_f);
+    j.set("bond_tensile_strength_pa", sc.mc.tensile_strength);
+    j.set("bond_shear_strength_pa", sc.mc.shear_strength);
+    cli::put_ice_run(j, sc, *sim, plan, run, start);
+    if (!sc.no_plot)
+      cli::plot(
+          fs::path(ICEDEM_EXAMPLE_DIR) / "plot.py",
+          {(sc.out / "loads.csv").string(), (sc.out / "cone_ice.png").string(),
+           sc.no_iso ? "none" : cli::Json::num(cr.H), sc.no_iso ? "none" : cli::Json::num(ra.H),
+           cli::Json::num(sx.mean_peak), cli::Json::num(t_settled)},
+          sc.quiet);
+    if (!sc.quiet && !sc.no_iso)
+      std::cerr << "cone_ice: mean peak F_x " << sx.mean_peak / 1e3 << " kN"
+                << (ci_peak.has_interval()
+                        ? " +- " + cli::Json::num(ci_peak.half_width / 1e3) + " (95 %)"
+                        : std::string())
+                << " over " << sx.peaks.size() << " events, max " << sx.max / 1e3 << " kN, mean "
+                << sx.mean / 1e3 << " kN; ISO Croasdale " << cr.H / 1e3 << " kN, Ralston "
+                << ra.H / 1e3 << " kN; breaking " << f_break << " Hz (IEC band " << iso.band.f_min
+                << " - " << iso.band.f_max << " Hz)\n";
+    cli::finish(j, sc.out);
+    res.peaks = event_peaks;
+    res.mean_fx = sx.mean;
+    res.max_fx = sx.max;
+    res.mean_peak = sx.mean_peak;
+    res.seed = sc.sheet.seed;
+    return 0;
+  });
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   return cli::guarded_main("cone_ice", [&]() -> int {
     cli::Options o(
@@ -26,6 +161,11 @@ int main(int argc, char** argv) {
         "level ice against a narrow upward-breaking cone; load history, ISO 19906 comparison");
     cli::add_ice_options(o, "out/cone_ice");
     cli::add_checkpoint_options(o);
+    o.add("seeds", "1",
+          "run this many seeds (--seed, --seed + 1, ...), each in <out>/seed_<k>/, and report "
+          "the loads over all of them with 95 % intervals; needs a source of randomness "
+          "(--strength-cov, --radius-scatter or --jitter)",
+          cli::within(1, 1000));
     if (!o.parse(argc, argv)) return 0;
     const cli::IceScene sc = cli::read_ice_scene(o);
     if (!(sc.duration > 0))
@@ -35,106 +175,71 @@ int main(int argc, char** argv) {
     cli::check_particles(cli::sheet_particles(sc, Ls, W),
                          "--sheet-length = " + cli::Json::num(Ls) +
                              " m, --sheet-width = " + cli::Json::num(W) + " m (the sheet)");
-    return scene::with_damping(sc.damping, [&](auto damping) -> int {
-      // the gap is measured from the widest part of the cone the sheet can touch
-      auto sim = scene::make_ice_sim(
-          sc, scene::floating_sheet(sc, -sc.r_contact() - sc.gap, 0, Ls, W), damping);
-      using Sim = std::decay_t<decltype(*sim)>;
-      const auto shape = sc.cone.at(0, 0);
-      const std::size_t cone =
-          sim->add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
-      const auto plan = cli::plan_steps(sc, *sim, sc.duration);
-      load::LoadRecorder rec({cone}, {sc.out / "loads.csv"});
-      scene::RunResult run;
-      // --checkpoint-every / --restart (docs/checkpoint.md): the checkpoint carries the
-      // configuration and the record so far, so a restarted run reports the whole run
-      const std::int64_t start =
-          cli::apply_checkpointing(o, *sim, sc.out, cli::ice_configuration(o, Ls, W), [&] {
-            cli::Payload p;
-            p.put("recorder", rec.state());
-            p.put("run", run.state());
-            return p.str();
-          });
-      if (start > 0) cli::restore_records(sim->restored_payload(), rec, run);
+    const auto seeds = static_cast<std::size_t>(o.integer("seeds", 1, 1000));
+    if (seeds == 1) {
+      SeedResult r;
+      return run_seed(o, sc, Ls, W, r);
+    }
+    // an ensemble: the seeds must make different runs, and each run is one process's part
+    if (sc.bp.scatter.kind == StrengthScatter::Kind::none && sc.sheet.radius_scatter == 0 &&
+        sc.sheet.jitter == 0)
+      throw cli::UsageError("--seeds = " + o.str("seeds") +
+                            ": every seed would run the same scene; give --strength-cov, "
+                            "--radius-scatter or --jitter");
+    if (!o.str("restart").empty() || o.integer("checkpoint-every", 0, 1LL << 40) > 0)
+      throw cli::UsageError("--seeds = " + o.str("seeds") +
+                            ": checkpoints hold one run; run each seed as its own process "
+                            "(--seed k) to checkpoint it");
+    std::vector<SeedResult> all;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      cli::IceScene sk = sc;
+      sk.sheet.seed = sc.sheet.seed + k;
+      if (sk.bp.scatter.kind != StrengthScatter::Kind::none)
+        sk.bp.scatter.seed = sk.sheet.seed + 17;
+      sk.out = sc.out / ("seed_" + std::to_string(sk.sheet.seed));
+      fs::create_directories(sk.out);
       if (!sc.quiet)
-        cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
-                    << sim->bonds().size() << " bonds, " << plan.describe()
-                    << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
-                    << "\n";
-      io::FrameSeries<Sim> frames(sc.out, sc.vtk_every, *sim, start > 0);
-      if (sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
-      cli::start_log();
-      scene::run_recorded(*sim, plan.steps, plan.dt.dt, plan.every, rec, &frames,
-                          cli::ice_progress<Sim>(sc, plan, "cone", cone), run, start > 0);
-
-      // the statistics leave out the first impact of the square-cut edge (the sheet's first
-      // 2 h of travel): it is an artefact of the start, not a breaking cycle
-      const double t_settled = scene::settled_time(sc, sc.gap);
-      const auto sx = load::analyse_breaking(rec.time(), rec.series(0).fx, t_settled, sc.h, sc.v);
-      // vertical load as a magnitude: the ice pushes an upward-breaking cone down
-      const auto sz =
-          load::analyse_breaking(rec.time(), rec.series(0).fz, t_settled, sc.h, sc.v, true);
-      const auto& b = sim->bonds();
-      const auto pieces = load::broken_pieces(sim->particles().size(), b.a, b.b, b.intact,
-                                              std::floor(sc.h / sc.d + 1e-9), sc.d);
-      const auto& iso = sc.iso;  // (checked before the run)
-      const auto& cr = iso.croasdale;
-      const auto& ra = iso.ralston;
-      const double f_break = sx.frequency_peaks > 0 ? sx.frequency_peaks : sx.frequency_spectrum;
-
-      cli::Json j;
-      j.set("peak_force_x_n", sx.max);
-      j.set("mean_force_x_n", sx.mean);
-      j.set("mean_peak_force_x_n", sx.mean_peak);
-      j.set("peak_events", static_cast<std::size_t>(sx.peaks.size()));
-      j.set("peak_force_z_n", sz.max);   // |F_z|
-      j.set("mean_force_z_n", sz.mean);  // mean |F_z|
-      j.set("mean_peak_force_z_n", sz.mean_peak);
-      j.set("breaking_frequency_hz", f_break);
-      j.set("breaking_frequency_spectrum_hz", sx.frequency_spectrum);
-      j.set("breaking_period_s", sx.mean_period);
-      if (sc.no_iso) {
-        for (const char* k :
-             {"iec_frequency_band_low_hz", "iec_frequency_band_high_hz", "iso_croasdale_n",
-              "iso_croasdale_breaking_n", "iso_ralston_n", "iso_ralston_breaking_n",
-              "mean_peak_over_croasdale", "mean_peak_over_ralston"})
-          j.set_na(k);
-      } else {
-        j.set("iec_frequency_band_low_hz", iso.band.f_min);
-        j.set("iec_frequency_band_high_hz", iso.band.f_max);
-        j.set("iso_croasdale_n", cr.H);
-        j.set("iso_croasdale_breaking_n", cr.H_B);
-        j.set("iso_ralston_n", ra.H);
-        j.set("iso_ralston_breaking_n", ra.H_B);
-        j.set("mean_peak_over_croasdale", cr.H > 0 ? sx.mean_peak / cr.H : 0.0);
-        j.set("mean_peak_over_ralston", ra.H > 0 ? sx.mean_peak / ra.H : 0.0);
-      }
-      j.set("mean_peak_per_sigma_f_h2", sx.mean_peak / (sc.sigma_f * sc.h * sc.h));
-      j.set("broken_pieces", pieces.count);
-      j.set("mean_piece_size_m", pieces.mean_size_m);
-      cli::put_energy(j, run.energy_end, run.energy_start, run.energy_balance_error);
-      j.set("statistics_from_s", t_settled);
-      j.set("sheet_length_m", Ls);
-      j.set("sheet_width_m", W);
-      j.set("flexural_strength_pa", sc.sigma_f);
-      j.set("bond_tensile_strength_pa", sc.mc.tensile_strength);
-      j.set("bond_shear_strength_pa", sc.mc.shear_strength);
-      cli::put_ice_run(j, sc, *sim, plan, run, start);
-      if (!sc.no_plot)
-        cli::plot(
-            fs::path(ICEDEM_EXAMPLE_DIR) / "plot.py",
-            {(sc.out / "loads.csv").string(), (sc.out / "cone_ice.png").string(),
-             sc.no_iso ? "none" : cli::Json::num(cr.H), sc.no_iso ? "none" : cli::Json::num(ra.H),
-             cli::Json::num(sx.mean_peak), cli::Json::num(t_settled)},
-            sc.quiet);
-      if (!sc.quiet && !sc.no_iso)
-        std::cerr << "cone_ice: mean peak F_x " << sx.mean_peak / 1e3 << " kN over "
-                  << sx.peaks.size() << " events, max " << sx.max / 1e3 << " kN, mean "
-                  << sx.mean / 1e3 << " kN; ISO Croasdale " << cr.H / 1e3 << " kN, Ralston "
-                  << ra.H / 1e3 << " kN; breaking " << f_break << " Hz (IEC band " << iso.band.f_min
-                  << " - " << iso.band.f_max << " Hz)\n";
-      cli::finish(j, sc.out);
-      return 0;
-    });
+        cli::info() << "cone_ice: seed " << sk.sheet.seed << " (" << k + 1 << " of " << seeds
+                    << ")\n";
+      SeedResult r;
+      if (const int rc = run_seed(o, sk, Ls, W, r); rc != 0) return rc;
+      all.push_back(std::move(r));
+    }
+    // the loads over the ensemble: means over seeds, the mean peak over every event of every
+    // seed (the events are independent failures), each with its 95 % interval
+    std::vector<double> means, maxima, peaks, per_seed_peak;
+    for (const auto& r : all) {
+      means.push_back(r.mean_fx);
+      maxima.push_back(r.max_fx);
+      per_seed_peak.push_back(r.mean_peak);
+      peaks.insert(peaks.end(), r.peaks.begin(), r.peaks.end());
+    }
+    const auto ci_mean = load::mean_ci95(means), ci_max = load::mean_ci95(maxima),
+               ci_peak = load::mean_ci95(peaks);
+    cli::Json j;
+    j.set("seeds", seeds);
+    j.set("first_seed", static_cast<long long>(sc.sheet.seed));
+    j.set("mean_force_x_n", ci_mean.mean);
+    j.set_or_na("mean_force_x_ci95_n", ci_mean.half_width);
+    j.set("peak_force_x_n", ci_max.mean);
+    j.set_or_na("peak_force_x_ci95_n", ci_max.half_width);
+    j.set("mean_peak_force_x_n", ci_peak.mean);
+    j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
+    j.set("peak_events", peaks.size());
+    std::string per;
+    for (std::size_t k = 0; k < all.size(); ++k)
+      per += (k ? "," : "") + cli::Json::num(all[k].mean_fx) + ":" +
+             cli::Json::num(all[k].mean_peak) + ":" + std::to_string(all[k].peaks.size());
+    j.set("per_seed_mean_meanpeak_events", per);
+    if (!sc.no_iso) {
+      j.set("iso_croasdale_n", sc.iso.croasdale.H);
+      j.set("iso_ralston_n", sc.iso.ralston.H);
+    }
+    if (!sc.quiet)
+      std::cerr << "cone_ice: " << seeds << " seeds: mean peak F_x " << ci_peak.mean / 1e3 << " +- "
+                << ci_peak.half_width / 1e3 << " kN over " << peaks.size() << " events, mean "
+                << ci_mean.mean / 1e3 << " +- " << ci_mean.half_width / 1e3 << " kN (95 %)\n";
+    cli::finish(j, sc.out);
+    return 0;
   });
 }

@@ -60,6 +60,38 @@ TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
   CHECK(jb.at("simulated_s") == ja.at("simulated_s"));
 }
 
+TEST_CASE("cone_ice --seeds: one run per seed, the ensemble's loads with 95 % intervals",
+          "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path out = work_dir() / "seeds";
+  fs::remove_all(out);
+  auto args = tiny_ice_scene(out, "0.4", "2");
+  args.insert(args.end(), {"--seeds", "2", "--seed", "5", "--strength-cov", "0.1"});
+  const auto j = check_summary(run(args, "seeds"), out,
+                               {"seeds", "mean_force_x_n", "mean_force_x_ci95_n",
+                                "mean_peak_force_x_n", "peak_events", "peak_force_x_n"});
+  CHECK(j.at("seeds") == "2");
+  // the two runs, each a whole run with its own summary; the strength scatter makes them differ
+  std::vector<double> means;
+  for (const char* k : {"seed_5", "seed_6"}) {
+    INFO(k);
+    REQUIRE(fs::exists(out / k / "summary.json"));
+    REQUIRE(fs::exists(out / k / "loads.csv"));
+    const auto js = icedem::cli::Json::parse_flat(last_line(slurp(out / k / "summary.json")), k);
+    means.push_back(std::stod(js.at("mean_force_x_n")));
+  }
+  CHECK(means[0] != means[1]);
+  // the ensemble's mean load and its interval from the two seeds: (a + b) / 2 and
+  // t_{0.975, 1} |a - b| / 2 (the JSON's 10 significant digits; the difference of two printed
+  // values a few per cent apart keeps 8)
+  CHECK(std::stod(j.at("mean_force_x_n")) == Approx(0.5 * (means[0] + means[1])).epsilon(1e-9));
+  CHECK(std::stod(j.at("mean_force_x_ci95_n")) ==
+        Approx(12.7062 * 0.5 * std::abs(means[0] - means[1])).epsilon(1e-6));
+}
+
 TEST_CASE("cone_ice refuses bad input with status 2 and one line", "[regression][examples]") {
   if (!have_bin_dir) {
     WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
