@@ -3,6 +3,7 @@
 // library's scene::jacket_legs and scene::jacket_sheet) and the isolated reference cone (run
 // in process, read back from an earlier run's summary, or skipped).
 #include <cmath>
+#include <icedem/analysis/statistics.hpp>
 #include <icedem/io/checkpoint.hpp>
 #include <icedem/scene/jacket.hpp>
 #include <sstream>
@@ -149,6 +150,11 @@ inline void put_legs(Json& j, const std::vector<scene::Leg>& legs,
     j.set(p + "angle_from_drift_deg", l.angle_from_drift_deg);
     j.set(p + "mean_force_x_n", lk.x.mean);
     j.set(p + "mean_peak_force_x_n", lk.x.mean_peak);
+    {  // the 95 % interval of the mean peak over the leg's events (analysis/statistics.hpp)
+      std::vector<double> pk;
+      for (const auto& e : lk.x.peaks) pk.push_back(e.value);
+      j.set_or_na(p + "mean_peak_force_x_ci95_n", load::mean_ci95(pk).half_width);
+    }
     j.set(p + "peak_force_x_n", lk.x.max);
     j.set(p + "peak_events", lk.x.peaks.size());
     j.set(p + "statistics_from_s", lk.t_from);

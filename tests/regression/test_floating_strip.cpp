@@ -12,13 +12,13 @@
 // column of width d = 2R has M / kappa = 2.5 pi E_b R^4 (0.94 of the continuum pi/4 E_b d h^3/12)
 // and D = 1.25 pi E_b R^3 per unit width. The outer bond's stress, F / A + M_b R / I =
 // 2 E_b R kappa, reaches sigma_b^n at the column moment sigma_b pi R^3 / 0.8: sigma_f =
-// 6 M / (d h^2) = 0.736 sigma_b^n. E_b is softened to 2e7 Pa so that 1 / beta ~ 1.4 m: the strip
-// (10 m = 7 / beta) counts as semi-infinite (e^-7 = 1e-3), the foundation period (0.86 s) spans
-// ~4000 steps instead of ~30 000, and the beam is slender (h beta = 0.14: shear deformation
-// ~2 % with k_s = k_n). The foundation is linear only while the loaded end stays above water:
+// 6 M / (d h^2) = 0.736 sigma_b^n. E_b is softened to 1e7 Pa so that 1 / beta ~ 1.2 m: the strip
+// (8.5 m = 7 / beta) counts as semi-infinite (e^-7 = 1e-3), the foundation period (0.86 s) spans
+// ~3000 steps instead of ~30 000, and the beam is slender (h beta = 0.17: shear deformation
+// ~3 % with k_s = k_n). The foundation is linear only while the loaded end stays above water:
 // once its top floods (a deflection beyond the freeboard h (1 - rho_i / rho_w) = 2 cm) the cells
 // are fully submerged and the buoyancy stops growing, in the DEM as in the sea. The loads below
-// keep w(0) under 40 % of the freeboard: the bond strength is chosen low for that (the oracle
+// keep w(0) under 45 % of the freeboard: the bond strength is chosen low for that (the oracle
 // does not depend on its value).
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -40,7 +40,7 @@ using StripSim =
     Simulation<double, LinearContact<double>, ParallelBond<double, MohrCoulomb<double>>, CellList,
                Body, LocalDamping, VelocityVerlet>;
 
-constexpr double R = 0.05, h = 0.2, E_b = 2e7, length = 10.0, width = 0.2;
+constexpr double R = 0.05, h = 0.2, E_b = 1e7, length = 8.5, width = 0.2;
 
 struct Strip {
   std::unique_ptr<StripSim> sim;
@@ -101,10 +101,10 @@ TEST_CASE("floating strip under an end load: the end deflects 2 P beta / k",
   const double dt = 0.5 * sim.timestep_limit().dt_crit;
   double z0 = 0;
   for (const index_t i : st.end) z0 += sim.particles().x(2, i) / 4;
-  const double P = 50;  // N per metre of width: w(0) = 7 mm, a third of the freeboard
+  const double P = 40;  // N per metre of width: w(0) = 6.8 mm, a third of the freeboard
   load_end(st, P);
   // local damping brings the strip to rest within a few foundation periods (0.86 s)
-  sim.run(static_cast<std::int64_t>(std::ceil(6.0 / dt)), dt);
+  sim.run(static_cast<std::int64_t>(std::ceil(5.0 / dt)), dt);
   double z = 0, vmax = 0;
   for (const index_t i : st.end) z += sim.particles().x(2, i) / 4;
   for (index_t i = 0; i < sim.particles().size(); ++i)
@@ -114,21 +114,22 @@ TEST_CASE("floating strip under an end load: the end deflects 2 P beta / k",
                  << " m; fastest particle " << vmax << " m/s");
   CHECK(vmax < 1e-3 * want);  // at rest
   // the physics.md tolerance for the floating plate (10 %): the load acts on the end spheres'
-  // centres, d / 2 inside the end face (beta d / 2 = 3.5 %), and the beam shears (~2 %)
+  // centres, d / 2 inside the end face (beta d / 2 = 4.2 %), and the beam shears (~3 %)
   CHECK(w0 == Approx(want).epsilon(0.10));
 }
 
 TEST_CASE("floating strip under a growing end load breaks at P_f, pi / (4 beta) from its end",
           "[regression][water][floating_plate]") {
-  const double sigma_b = 5e3;  // P_f = 54 N/m, w(0) = 7.7 mm at the break
+  const double sigma_b = 4e3;  // P_f = 51.5 N/m, w(0) = 8.7 mm at the break
   auto st = make_strip(sigma_b);
   auto& sim = *st.sim;
   const double dt = 0.5 * sim.timestep_limit().dt_crit;
   const double sigma_f = 6 * pi / 25.6 * sigma_b;  // 0.736 sigma_b^n, see the header
   const double P_f = sigma_f * h * h * st.beta / (6 * 0.3224);
   const double x_f = pi / (4 * st.beta);
-  // ramp the load to 1.5 P_f over 15 s (17 foundation periods: quasi-static under the damping)
-  const double rate = 1.5 * P_f / 15.0;
+  // ramp the load to 1.5 P_f over 10 s (the break after ~7 s, 8 foundation periods:
+  // quasi-static under the damping)
+  const double rate = 1.5 * P_f / 10.0;
   double P = 0;
   while (sim.cracks().size() == 0 && P < 1.5 * P_f) {
     P += rate * dt;
