@@ -92,6 +92,12 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
     j.set_or_na("mean_force_x_ci95_n", ci_mean.half_width);
     j.set("mean_force_x_blocks", ci_mean.n);
+    {  // the event peaks themselves, so that runs of several processes pool their events
+      std::string list = "[";
+      for (std::size_t k = 0; k < event_peaks.size(); ++k)
+        list += (k ? ", " : "") + cli::Json::num(event_peaks[k]);
+      j.set_raw("event_peaks_x_n", list + "]");
+    }
     j.set("peak_events", static_cast<std::size_t>(sx.peaks.size()));
     j.set("peak_force_z_n", sz.max);   // |F_z|
     j.set("mean_force_z_n", sz.mean);  // mean |F_z|
