@@ -252,13 +252,18 @@ class Simulation {
     body_topology();
   }
   /// Body forces that read the bond list (a cell's exposed faces) hear of every change to it.
+  /// They see the positions of the last neighbour-list rebuild (the current ones before the
+  /// first): those a checkpoint holds, so that a restarted run finds the same faces.
   void body_topology() {
     if constexpr (requires(Body & b) { b.topology(p_.x, BondListView{}); }) {
       BondListView v;
       if constexpr (bonded)
         v = {bonds_.store.a.data(), bonds_.store.b.data(), bonds_.store.intact.data(),
              bonds_.store.a.size()};
-      body_.topology(p_.x, v);
+      if (x_build_.cols() == p_.x.cols())
+        body_.topology(x_build_, v);
+      else
+        body_.topology(p_.x, v);
     }
   }
   [[nodiscard]] S skin_for(const ArrayX<S>& radius) const {
