@@ -10,6 +10,7 @@
 // nz = 10 the large one (100 000). Counters: per_particle_step (seconds, SI prefix in the
 // console), bonds, broken (bonds broken during the timed steps), contacts (active at the end).
 //
+// BM_Plate_SSE2 runs BM_Plate on the baseline bond update instead of the AVX2 clone.
 // Null-policy comparison: BM_Plate<NoDamping> and BM_Plate<LocalDamping(0)> follow the same
 // trajectory bit for bit (alpha = 0 changes no force), so their difference is the cost of the
 // active damping code path; the same for NoBodyForce against Gravity with g = 0.
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <icedem/core/dispatch.hpp>
 #include <icedem/scene/plate.hpp>
 #include <vector>
 
@@ -65,6 +67,14 @@ void run_plate(benchmark::State& state, Damping damping, Body body) {
 void BM_Plate(benchmark::State& state) {
   run_plate(state, icedem::LocalDamping(0.05), icedem::NoBodyForce<double>{});
 }
+// The same plate on the baseline (SSE2) bond update, beside BM_Plate's dispatched one (the AVX2
+// clone where the CPU has it, core/dispatch.hpp): the same trajectory bit for bit.
+void BM_Plate_SSE2(benchmark::State& state) {
+  const icedem::cpu::SimdLevel saved = icedem::cpu::simd_level();
+  icedem::cpu::set_simd_level(icedem::cpu::SimdLevel::baseline);
+  run_plate(state, icedem::LocalDamping(0.05), icedem::NoBodyForce<double>{});
+  icedem::cpu::set_simd_level(saved);
+}
 void BM_Plate_NoDamping(benchmark::State& state) {
   run_plate(state, icedem::NoDamping{}, icedem::NoBodyForce<double>{});
 }
@@ -87,6 +97,7 @@ void plate_args(benchmark::internal::Benchmark* b) {
   BENCHMARK(fn)->Apply(plate_args)->Args({1, 1})->Args({1, 2})->Iterations(300); \
   BENCHMARK(fn)->Apply(plate_args)->Args({10, 1})->Args({10, 2})->Iterations(40)
 ICEDEM_PLATE_BENCH(BM_Plate);
+ICEDEM_PLATE_BENCH(BM_Plate_SSE2);
 ICEDEM_PLATE_BENCH(BM_Plate_NoDamping);
 ICEDEM_PLATE_BENCH(BM_Plate_LocalDamping0);
 ICEDEM_PLATE_BENCH(BM_Plate_NoDamping_Gravity0);

@@ -84,7 +84,7 @@ def main():
         ax.plot([r["particles"] for r in rr], [r["ns_per_particle_step"] for r in rr], "o-",
                 label=f"{t} thread{'s' if t > 1 else ''}")
     ax.axhline(80, color="C0", ls=":", lw=1, label="target, 1 thread (80 ns)")
-    ax.axhline(45, color="C1", ls=":", lw=1, label="target, 2 threads (45 ns)")
+    ax.axhline(46, color="C1", ls=":", lw=1, label="target, 2 threads (46 ns)")
     ax.set_xscale("log")
     ax.set_ylim(bottom=0)
     ax.set_xlabel("particles (100 x 100 x nz plate)")

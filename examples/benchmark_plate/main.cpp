@@ -93,6 +93,7 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
   j.set("rebuilds", static_cast<long long>(sim.rebuilds()));
   j.set("threads", icedem::max_threads());
   j.set("scalar", sizeof(S) == 4 ? "float" : "double");
+  j.set("simd", icedem::cpu::name(icedem::cpu::simd_level()));  // the bond update's clone
   j.set("dt", spec.dt);
   j.set("setup_s", setup_s);
   const auto fig = icedem::plate::state_figures(sim, spec);

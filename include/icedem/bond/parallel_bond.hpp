@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../core/dispatch.hpp"
 #include "../core/error.hpp"
 #include "../core/random.hpp"
 #include "../core/types.hpp"
@@ -87,9 +88,24 @@ struct ParallelBond {
   }
 
   /// Bonds [k0, k1) in order, in batches: gather, the vectorised update, then the scatter and
-  /// the breakage check bond by bond. Returns the number of bonds marked to break.
+  /// the breakage check bond by bond. Returns the number of bonds marked to break. Runs the
+  /// AVX2 clone where the CPU has AVX2 (core/dispatch.hpp; the same results bit for bit).
   index_t update(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1, S dt,
                  std::uint8_t* const pend) const {
+#if ICEDEM_X86_DISPATCH
+    if (cpu::simd_level() == cpu::SimdLevel::avx2) return update_avx2(st, ps, k0, k1, dt, pend);
+#endif
+    return update_chunk(st, ps, k0, k1, dt, pend);
+  }
+#if ICEDEM_X86_DISPATCH
+  ICEDEM_TARGET_AVX2 index_t update_avx2(store_type& st, ParticleStore<S>& ps, index_t k0,
+                                         index_t k1, S dt, std::uint8_t* const pend) const {
+    return update_chunk(st, ps, k0, k1, dt, pend);
+  }
+#endif
+  /// update() for the build's own target (what each clone inlines).
+  ICEDEM_INLINE index_t update_chunk(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1,
+                                     S dt, std::uint8_t* const pend) const {
     const S beta = static_cast<S>(p.moment_factor);
     const bool absn = p.tensile_uses_abs_normal;
     const bool scaled = st.scale_n.size() == st.size() && st.size() > 0;

@@ -347,10 +347,8 @@ class Simulation {
         vpred_.col(i) = p_.v.col(i) + (S(0.5) * dt * p_.inv_mass[i]) * p_.f.col(i);
       });
     }
-    p_.f.setZero();
-    p_.torque.setZero();
+    zero_loads();
     if constexpr (bonded) bonds_.compute(bond_, p_, dt);
-    if (opt_.check_finite) watchdog("bonds", true);
     if constexpr (contacts_on) {
       const bool compress_only = bonded && keep_compression();
       auto joined = [&](index_t i, index_t j) { return bonds_.intact_between(i, j); };
@@ -366,7 +364,25 @@ class Simulation {
     else
       structures_.template compute<false>(p_, vpred_, pred, dt, ledger_);
     if constexpr (!is_null_body_force<Body>) detail::body_stage(body_, p_);
-    if (opt_.check_finite) watchdog("contacts, structures and body forces", true);
+    // one scan of the loads for all stages: a bond whose loads are not finite names the bond
+    // stage (it ran first, and its loads persist in the bond store), else the later stages did
+    if (opt_.check_finite && !(detail::all_finite(p_.f) && detail::all_finite(p_.torque))) {
+      bool bond_stage = false;
+      if constexpr (bonded) bond_stage = bonds_.any_nonfinite(bond_);
+      watchdog(bond_stage ? "bonds" : "contacts, structures and body forces", true);
+    }
+  }
+  /// f = torque = 0, on the team for large stores.
+  void zero_loads() {
+    constexpr std::int64_t block = 4096;
+    const std::int64_t n = p_.f.size(), nb = (n + block - 1) / block;
+    S* const f = p_.f.data();
+    S* const t = p_.torque.data();
+    parallel_for(n >= 3 * parallel_threshold, 0, nb, [&](std::int64_t q) ICEDEM_LAMBDA_INLINE {
+      const std::int64_t b = q * block, e = std::min(n, b + block);
+      std::fill(f + b, f + e, S(0));
+      std::fill(t + b, t + e, S(0));
+    });
   }
   /// Whether any dashpot needs the predicted end-of-step velocity.
   [[nodiscard]] bool predict_velocity() const {

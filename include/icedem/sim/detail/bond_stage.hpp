@@ -253,6 +253,12 @@ class BondStage {
       }
     return c;
   }
+  /// Whether an intact bond's loads are not finite.
+  [[nodiscard]] bool any_nonfinite(const Bond& model) const {
+    for (index_t k = 0; k < store.size(); ++k)
+      if (intact(k) && !model.finite(store, k)) return true;
+    return false;
+  }
   /// The first bond of particle i whose loads are not finite, or -1.
   [[nodiscard]] index_t first_nonfinite(const Bond& model, index_t i) const {
     index_t bad = -1;

@@ -2,14 +2,41 @@
 // The non-finite watchdog: after a stage that wrote loads (or after the integration), a NaN or
 // Inf anywhere stops the run with a message naming the step, the stage, the particle and, when
 // one is to blame, its bond, and the last good checkpoint.
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "../../core/error.hpp"
+#include "../../core/parallel.hpp"
 #include "../../particles/particle_store.hpp"
 
 namespace icedem::detail {
+
+/// 1 if any of a[0, n) is an Inf or a NaN (all exponent bits set), else 0: integer operations
+/// only, so the loop vectorises (a floating-point test would not under -ftrapping-math).
+template <class S>
+ICEDEM_INLINE int any_nonfinite(const S* a, std::int64_t n) {
+  using U = std::conditional_t<sizeof(S) == 8, std::uint64_t, std::uint32_t>;
+  constexpr U mask = sizeof(S) == 8 ? U(0x7ff0000000000000ull) : U(0x7f800000u);
+  U bad = 0;
+  for (std::int64_t i = 0; i < n; ++i) bad |= U((std::bit_cast<U>(a[i]) & mask) == mask);
+  return static_cast<int>(bad);
+}
+/// Whether every entry of m is finite: blocks of 4096 values, on the team for large stores.
+template <class S>
+bool all_finite(const Mat3X<S>& m) {
+  constexpr std::int64_t block = 4096;
+  const S* const a = m.data();
+  const std::int64_t n = m.size(), nb = (n + block - 1) / block;
+  return parallel_max(n >= 3 * parallel_threshold, 0, nb, 0,
+                      [&](std::int64_t q) ICEDEM_LAMBDA_INLINE {
+                        const std::int64_t b = q * block;
+                        return any_nonfinite(a + b, std::min(block, n - b));
+                      }) == 0;
+}
 
 /// Where the run stands, for the message.
 struct WatchdogContext {
@@ -26,7 +53,7 @@ void watchdog(const ParticleStore<S>& p, const char* stage, bool loads, const Wa
               BadBond&& bad_bond) {
   const Mat3X<S>& a = loads ? p.f : p.x;
   const Mat3X<S>& b = loads ? p.torque : p.v;
-  if (a.allFinite() && b.allFinite() && (loads || p.omega.allFinite())) return;
+  if (all_finite(a) && all_finite(b) && (loads || all_finite(p.omega))) return;
   auto bad = [&](index_t i) {
     return !a.col(i).allFinite() || !b.col(i).allFinite() ||
            (!loads && !p.omega.col(i).allFinite());
