@@ -135,36 +135,70 @@ struct ParallelBond {
     index_t broken = 0;
     for (index_t k = k0; k < k1;) {
       int nb = 0;
+      const index_t kb = k;
+      // particles: gathered bond by bond (intact bonds only)
       for (; k < k1 && nb < batch; ++k) {
         const auto ku = static_cast<std::size_t>(k);
         if (!intact[ku]) continue;
         const auto a = 3 * static_cast<std::size_t>(A[ku]),
                    b = 3 * static_cast<std::size_t>(Bp[ku]);
-        const auto k3 = 3 * ku;
         B.dx[nb] = X[b] - X[a], B.dy[nb] = X[b + 1] - X[a + 1], B.dz[nb] = X[b + 2] - X[a + 2];
         B.vax[nb] = V[a], B.vay[nb] = V[a + 1], B.vaz[nb] = V[a + 2];
         B.vbx[nb] = V[b], B.vby[nb] = V[b + 1], B.vbz[nb] = V[b + 2];
         B.wax[nb] = W[a], B.way[nb] = W[a + 1], B.waz[nb] = W[a + 2];
         B.wbx[nb] = W[b], B.wby[nb] = W[b + 1], B.wbz[nb] = W[b + 2];
         B.ra[nb] = R[a / 3], B.rb[nb] = R[b / 3];
-        B.L0[nb] = L0[ku], B.rbar[nb] = RB[ku], B.knbar[nb] = KN[ku], B.ksbar[nb] = KS[ku];
-        B.fsx[nb] = FS[k3], B.fsy[nb] = FS[k3 + 1], B.fsz[nb] = FS[k3 + 2];
-        B.mbx[nb] = MB[k3], B.mby[nb] = MB[k3 + 1], B.mbz[nb] = MB[k3 + 2];
-        B.mt[nb] = MT[ku];
-        B.nx[nb] = NP[k3], B.ny[nb] = NP[k3 + 1], B.nz[nb] = NP[k3 + 2];
         idx[nb++] = k;
       }
+      // bond state: a straight copy when the batch's bonds are consecutive (none broken)
+      const bool run = nb == k - kb;
+      if (run) {
+        const auto o = static_cast<std::size_t>(kb), o3 = 3 * o;
+        ICEDEM_SIMD
+        for (int j = 0; j < nb; ++j) {
+          const auto ju = static_cast<std::size_t>(j), j3 = 3 * ju;
+          B.L0[j] = L0[o + ju], B.rbar[j] = RB[o + ju], B.knbar[j] = KN[o + ju];
+          B.ksbar[j] = KS[o + ju], B.mt[j] = MT[o + ju];
+          B.fsx[j] = FS[o3 + j3], B.fsy[j] = FS[o3 + j3 + 1], B.fsz[j] = FS[o3 + j3 + 2];
+          B.mbx[j] = MB[o3 + j3], B.mby[j] = MB[o3 + j3 + 1], B.mbz[j] = MB[o3 + j3 + 2];
+          B.nx[j] = NP[o3 + j3], B.ny[j] = NP[o3 + j3 + 1], B.nz[j] = NP[o3 + j3 + 2];
+        }
+      } else {
+        for (int j = 0; j < nb; ++j) {
+          const auto ku = static_cast<std::size_t>(idx[j]), k3 = 3 * ku;
+          B.L0[j] = L0[ku], B.rbar[j] = RB[ku], B.knbar[j] = KN[ku], B.ksbar[j] = KS[ku];
+          B.mt[j] = MT[ku];
+          B.fsx[j] = FS[k3], B.fsy[j] = FS[k3 + 1], B.fsz[j] = FS[k3 + 2];
+          B.mbx[j] = MB[k3], B.mby[j] = MB[k3 + 1], B.mbz[j] = MB[k3 + 2];
+          B.nx[j] = NP[k3], B.ny[j] = NP[k3 + 1], B.nz[j] = NP[k3 + 2];
+        }
+      }
       parallel_bond_update_batch(B, nb, dt, beta, absn);
+      // bond state back, the same way
+      if (run) {
+        const auto o = static_cast<std::size_t>(kb), o3 = 3 * o;
+        ICEDEM_SIMD
+        for (int j = 0; j < nb; ++j) {
+          const auto ju = static_cast<std::size_t>(j), j3 = 3 * ju;
+          FN[o + ju] = B.fn[j], MT[o + ju] = B.mt[j];
+          FS[o3 + j3] = B.fsx[j], FS[o3 + j3 + 1] = B.fsy[j], FS[o3 + j3 + 2] = B.fsz[j];
+          MB[o3 + j3] = B.mbx[j], MB[o3 + j3 + 1] = B.mby[j], MB[o3 + j3 + 2] = B.mbz[j];
+          NP[o3 + j3] = B.nx[j], NP[o3 + j3 + 1] = B.ny[j], NP[o3 + j3 + 2] = B.nz[j];
+        }
+      } else {
+        for (int j = 0; j < nb; ++j) {
+          const auto ku = static_cast<std::size_t>(idx[j]), k3 = 3 * ku;
+          FN[ku] = B.fn[j], MT[ku] = B.mt[j];
+          FS[k3] = B.fsx[j], FS[k3 + 1] = B.fsy[j], FS[k3 + 2] = B.fsz[j];
+          MB[k3] = B.mbx[j], MB[k3 + 1] = B.mby[j], MB[k3 + 2] = B.mbz[j];
+          NP[k3] = B.nx[j], NP[k3 + 1] = B.ny[j], NP[k3 + 2] = B.nz[j];
+        }
+      }
+      // loads onto the particles, and the criterion, bond by bond
       for (int j = 0; j < nb; ++j) {
         const auto ku = static_cast<std::size_t>(idx[j]);
         const auto a = 3 * static_cast<std::size_t>(A[ku]),
                    b = 3 * static_cast<std::size_t>(Bp[ku]);
-        const auto k3 = 3 * ku;
-        FN[ku] = B.fn[j];
-        MT[ku] = B.mt[j];
-        FS[k3] = B.fsx[j], FS[k3 + 1] = B.fsy[j], FS[k3 + 2] = B.fsz[j];
-        MB[k3] = B.mbx[j], MB[k3 + 1] = B.mby[j], MB[k3 + 2] = B.mbz[j];
-        NP[k3] = B.nx[j], NP[k3 + 1] = B.ny[j], NP[k3 + 2] = B.nz[j];
         F[a] -= B.Fx[j], F[a + 1] -= B.Fy[j], F[a + 2] -= B.Fz[j];
         F[b] += B.Fx[j], F[b + 1] += B.Fy[j], F[b + 2] += B.Fz[j];
         T[a] += B.tax[j], T[a + 1] += B.tay[j], T[a + 2] += B.taz[j];

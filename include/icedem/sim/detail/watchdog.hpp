@@ -15,15 +15,18 @@
 
 namespace icedem::detail {
 
-/// 1 if any of a[0, n) is an Inf or a NaN (all exponent bits set), else 0: integer operations
-/// only, so the loop vectorises (a floating-point test would not under -ftrapping-math).
+/// 1 if any of a[0, n) is an Inf or a NaN (all exponent bits set), else 0. Integer operations
+/// only, so the loop vectorises (a floating-point test would not under -ftrapping-math), and
+/// only those SSE2 has for 64-bit lanes (and, add, or; no 64-bit compare): the exponent field
+/// plus one unit of it carries into the sign bit exactly when every exponent bit is set.
 template <class S>
 ICEDEM_INLINE int any_nonfinite(const S* a, std::int64_t n) {
   using U = std::conditional_t<sizeof(S) == 8, std::uint64_t, std::uint32_t>;
-  constexpr U mask = sizeof(S) == 8 ? U(0x7ff0000000000000ull) : U(0x7f800000u);
-  U bad = 0;
-  for (std::int64_t i = 0; i < n; ++i) bad |= U((std::bit_cast<U>(a[i]) & mask) == mask);
-  return static_cast<int>(bad);
+  constexpr U exponent = sizeof(S) == 8 ? U(0x7ff0000000000000ull) : U(0x7f800000u);
+  constexpr U unit = exponent & ~(exponent << 1);  // the exponent field's lowest bit
+  U acc = 0;
+  for (std::int64_t i = 0; i < n; ++i) acc |= (std::bit_cast<U>(a[i]) & exponent) + unit;
+  return static_cast<int>(acc >> (8 * sizeof(U) - 1));
 }
 /// Whether every entry of m is finite: blocks of 4096 values, on the team for large stores.
 template <class S>
