@@ -74,14 +74,20 @@ struct ParallelBond {
   }
 
   /// Draws the strength scatter once the bond list is final (not again after a restart).
+  /// Draws the strength scales of the bonds that have none yet: bond k's pair is the seed's
+  /// draws 2k and 2k + 1, so the bonds present keep theirs when more are added (an inflow) and
+  /// a list that lost bonds (an outflow) gives the new ones the draws after its count.
   void prepare(store_type& st) const {
     const index_t m = st.size();
     const auto& sc = p.scatter;
-    if (sc.kind == StrengthScatter::Kind::none || st.scale_n.size() == m) return;
+    if (sc.kind == StrengthScatter::Kind::none || st.scale_n.size() >= m) return;
+    const index_t k0 =
+        st.scale_n.size() == st.scale_s.size() ? static_cast<index_t>(st.scale_n.size()) : 0;
     Rng rng(sc.seed);
-    st.scale_n.resize(m);
-    st.scale_s.resize(m);
-    for (index_t k = 0; k < m; ++k) {
+    for (index_t k = 0; k < k0; ++k) (void)sc.draw(rng), (void)sc.draw(rng);
+    st.scale_n.conservativeResize(m);
+    st.scale_s.conservativeResize(m);
+    for (index_t k = k0; k < m; ++k) {
       st.scale_n[k] = static_cast<S>(sc.draw(rng));
       st.scale_s[k] = static_cast<S>(sc.draw(rng));
     }

@@ -121,6 +121,51 @@ void permute(Store& s, const std::vector<Index>& perm) {
   });
 }
 
+/// Keeps the items keep[0], keep[1], ... (ascending old indices) and drops the rest: new item k
+/// holds old item keep[k]. Fields with n_old items shrink (optional fields too, when filled); an
+/// empty optional field stays empty.
+template <class Store, class Index>
+void select(Store& s, const std::vector<Index>& keep, std::size_t n_old) {
+  Store::fields(s, [&keep, n_old](const char*, auto& f, unsigned) {
+    using T = traits<decltype(f)>;
+    if (T::items(f) != n_old) return;  // an empty optional field
+    const std::size_t w = T::per_item;
+    auto* d = T::data(f);
+    // in place: keep is ascending, so item keep[k] >= k is read before item k is written
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      for (std::size_t c = 0; c < w; ++c)
+        d[k * w + c] = d[static_cast<std::size_t>(keep[k]) * w + c];
+    T::resize(f, keep.size());
+  });
+}
+
+/// Appends the items of `more` to `s` (the same store type), field by field. A field filled in
+/// one store and empty in the other (an optional field) is left as it is in `s`: the caller
+/// fills or clears it.
+template <class Store>
+void append(Store& s, const Store& more, std::size_t n_s, std::size_t n_more) {
+  struct Slot {
+    const void* data;
+    std::size_t items;
+  };
+  std::vector<Slot> src;
+  Store::fields(more, [&src](const char*, const auto& f, unsigned) {
+    using T = traits<decltype(f)>;
+    src.push_back({T::data(f), T::items(f)});
+  });
+  std::size_t q = 0;
+  Store::fields(s, [&](const char*, auto& f, unsigned) {
+    using T = traits<decltype(f)>;
+    const Slot from = src[q++];
+    if (T::items(f) != n_s || from.items != n_more) return;
+    const std::size_t w = T::per_item;
+    T::resize(f, n_s + n_more);
+    const auto* m = static_cast<const typename T::value*>(from.data);
+    auto* d = T::data(f);
+    for (std::size_t k = 0; k < n_more * w; ++k) d[n_s * w + k] = m[k];
+  });
+}
+
 /// Bytes held by the fields of a store.
 template <class Store>
 std::size_t bytes(const Store& s) {

@@ -35,7 +35,10 @@ namespace icedem::io::ckpt {
 
 inline constexpr char magic[8] = {'I', 'C', 'E', 'D', 'E', 'M', 'C', 'K'};
 /// 2: sections filled from the stores' field lists (core/fields.hpp), the configuration in META.
-inline constexpr std::uint32_t format_version = 3;
+/// 4: the energy ledger's running sums gain carried_in (particles added and removed). Files of
+/// version 3 are still read (their carried_in is 0).
+inline constexpr std::uint32_t format_version = 4;
+inline constexpr std::uint32_t oldest_format_version = 3;
 inline constexpr std::uint32_t endian_marker = 0x01020304u;
 inline constexpr std::size_t header_bytes = 32;
 /// Largest file the reader accepts (a guard against reading a wrong, huge file into memory).
@@ -274,8 +277,11 @@ class Reader {
     }
     if (sum != fnv1a(data_.data(), 24))
       fail(24, "header checksum", hex(fnv1a(data_.data(), 24)), hex(sum) + " (corrupted header)");
-    if (h[0] != format_version)
-      fail(8, "format version", std::to_string(format_version), std::to_string(h[0]));
+    if (h[0] < oldest_format_version || h[0] > format_version)
+      fail(8, "format version",
+           std::to_string(oldest_format_version) + " to " + std::to_string(format_version),
+           std::to_string(h[0]));
+    version_ = h[0];
     if (h[2] != scalar_bytes)
       fail(16, "scalar size", std::to_string(scalar_bytes) + " bytes (this simulation's scalar)",
            std::to_string(h[2]) + " bytes (written by a " + (h[2] == 4 ? "float" : "double") +
@@ -321,6 +327,8 @@ class Reader {
            std::to_string(data_.size() - pos_) + " bytes");
   }
   [[nodiscard]] const std::string& source() const noexcept { return source_; }
+  /// The file's format version (oldest_format_version .. format_version).
+  [[nodiscard]] std::uint32_t version() const noexcept { return version_; }
 
  private:
   [[noreturn]] void fail(std::size_t at, const std::string& what, const std::string& expected,
@@ -356,6 +364,7 @@ class Reader {
   }
   std::string data_;
   std::string source_;
+  std::uint32_t version_ = format_version;
   std::size_t pos_ = 0;
   std::uint64_t sections_ = 0;
 };

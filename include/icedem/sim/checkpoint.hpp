@@ -51,11 +51,11 @@ struct CheckpointIO {
     w.value(s.skin_for(s.p_.radius));
     w.value(s.contacts_.elastic);
     w.value(s.structures_.elastic);
-    const double led[8] = {s.ledger_.work_driven,        s.ledger_.work_structures,
-                           s.ledger_.work_body,          s.ledger_.dissipated_damping,
-                           s.ledger_.dissipated_viscous, s.ledger_.dissipated_friction,
-                           s.ledger_.released_by_breaks, s.ledger_.dissipated_structure};
-    w.array(led, 8);
+    const double led[9] = {
+        s.ledger_.work_driven,        s.ledger_.work_structures,      s.ledger_.work_body,
+        s.ledger_.dissipated_damping, s.ledger_.dissipated_viscous,   s.ledger_.dissipated_friction,
+        s.ledger_.released_by_breaks, s.ledger_.dissipated_structure, s.ledger_.carried_in};
+    w.array(led, 9);
     w.end();
 
     w.begin("PART");
@@ -225,8 +225,8 @@ struct CheckpointIO {
     r.skin = static_cast<double>(m.value<typename Sim::scalar>("skin"));
     r.contact_elastic = m.value<double>("contact elastic energy");
     r.structure_elastic = m.value<double>("structure elastic energy");
-    double led[8];
-    m.exact("energy ledger", led, 8);
+    double led[9] = {};
+    m.exact("energy ledger", led, rd.version() >= 4 ? 9 : 8);  // version 3: no carried_in
     m.expect_end();
     if (!std::isfinite(r.time) || r.time < 0) m.fail("time", "finite and >= 0", fmt_value(r.time));
     if (r.step < 0 || r.rebuilds < 0 || r.contacts < 0 || init > 1 || need > 1)
@@ -244,7 +244,7 @@ struct CheckpointIO {
     r.ledger.work_driven = led[0], r.ledger.work_structures = led[1], r.ledger.work_body = led[2];
     r.ledger.dissipated_damping = led[3], r.ledger.dissipated_viscous = led[4];
     r.ledger.dissipated_friction = led[5], r.ledger.released_by_breaks = led[6];
-    r.ledger.dissipated_structure = led[7];
+    r.ledger.dissipated_structure = led[7], r.ledger.carried_in = led[8];
     return r;
   }
 

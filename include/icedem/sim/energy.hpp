@@ -2,7 +2,8 @@
 // Energy ledger: state energies and the running sums of work in and energy out.
 namespace icedem {
 
-/// All figures in joules. Balance: kinetic + elastic + potential - work_in + dissipated = const.
+/// All figures in joules. Balance: kinetic + elastic + potential - work_in + dissipated -
+/// carried_in = const.
 struct EnergyLedger {
   // state functions (evaluated on demand)
   double kinetic_translational = 0;
@@ -21,6 +22,10 @@ struct EnergyLedger {
   double dissipated_friction = 0;   ///< Coulomb slip
   double released_by_breaks = 0;    ///< strain energy held by bonds when they broke
   double dissipated_structure = 0;  ///< the dashpots of compliant mounts
+  /// Energy brought in by particles added between steps, less that carried out by particles
+  /// removed (an inflow or outflow boundary: Simulation::add_particles, remove_particles):
+  /// their kinetic and potential energy and the elastic energy of their bonds and contacts.
+  double carried_in = 0;
 
   [[nodiscard]] double kinetic() const { return kinetic_translational + kinetic_rotational; }
   [[nodiscard]] double stored() const {
@@ -32,8 +37,8 @@ struct EnergyLedger {
     return dissipated_damping + dissipated_viscous + dissipated_friction + released_by_breaks +
            dissipated_structure;
   }
-  /// stored + dissipated - work_in: constant in time when the books balance.
-  [[nodiscard]] double total() const { return stored() + dissipated() - work_in(); }
+  /// stored + dissipated - work_in - carried_in: constant in time when the books balance.
+  [[nodiscard]] double total() const { return stored() + dissipated() - work_in() - carried_in; }
 };
 
 }  // namespace icedem

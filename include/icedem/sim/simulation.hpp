@@ -130,6 +130,25 @@ class Simulation {
   /// bond adjacency and the time-step guard are redone before the next step.
   void invalidate() { dirty_ = true, guard_dt_ = -1, initialized_ = false; }
 
+  // ---------------------------------------------------------------- open boundaries
+  /// Adds the particles of `more` between steps (an inflow boundary), with the bonds `pairs`
+  /// (indices into the store after the append: the new particles are numbered from size() on;
+  /// each bond at its current distance, checked as add_bonds checks). The new particles keep
+  /// their positions, velocities, spins, masses and motion flags and get fresh ids. The energy
+  /// they bring (kinetic, potential, the elastic energy of any contact they start in) goes to
+  /// the ledger's carried_in, so the books still balance. On a refusal (InputError naming the
+  /// value) nothing is added. Returns the index of the first new particle.
+  index_t add_particles(const ParticleStore<S>& more,
+                        const std::vector<std::pair<index_t, index_t>>& pairs = {});
+  /// Removes every particle i for which drop(i) is true, between steps (an outflow boundary:
+  /// broken ice far downstream). The others keep their order and state, their bonds and their
+  /// contact histories; bonds with a removed end go with it. The energy the removed particles
+  /// carry out (kinetic, potential, the elastic energy of their bonds and contacts) is taken
+  /// off the ledger's carried_in. A particle touching a structure is not removed: InputError
+  /// naming it. Returns how many were removed.
+  template <class Drop>
+  index_t remove_particles(Drop&& drop);
+
   // ---------------------------------------------------------------- bonds
   /// Bonds particles i and j at their current distance (reference length L0).
   /// Refuses self bonds, duplicates, indices out of range and pairs that do not touch within the

@@ -235,9 +235,15 @@ TEST_CASE("checkpoint: bad files give a FormatError that says what is wrong",
     v[8] = static_cast<char>(next);
     const std::uint64_t s = io::ckpt::fnv1a(v.data(), 24);
     std::memcpy(v.data() + 24, &s, 8);
-    CHECK_THAT(load_error(other, v),
-               Contains("format version: expected " + std::to_string(next - 1) + ", found " +
-                        std::to_string(next)));
+    CHECK_THAT(
+        load_error(other, v),
+        Contains("format version: expected " + std::to_string(io::ckpt::oldest_format_version) +
+                 " to " + std::to_string(next - 1) + ", found " + std::to_string(next)));
+    // and one older than the oldest the reader knows
+    v[8] = static_cast<char>(io::ckpt::oldest_format_version - 1);
+    const std::uint64_t s2 = io::ckpt::fnv1a(v.data(), 24);
+    std::memcpy(v.data() + 24, &s2, 8);
+    CHECK_THAT(load_error(other, v), Contains("format version: expected 3 to 4, found 2"));
   }
   {
     std::string v = good;
@@ -288,6 +294,38 @@ TEST_CASE("checkpoint: bad files give a FormatError that says what is wrong",
   CHECK(sim.state_hash() == h0);
   other.restore_checkpoint(good);
   CHECK(other.state_hash() == h0);
+}
+
+TEST_CASE("checkpoint: a version-3 file (no carried_in in the ledger) still restarts bitwise",
+          "[unit][checkpoint]") {
+  auto sim = scenes::impact_block<double>();
+  const double dt = impact_dt<double, VelocityVerlet>();
+  sim.run(250, dt);
+  // version 4 with carried_in = 0 rewritten as version 3 wrote it: the META section ends with
+  // the ledger's eight running sums (a u64 count, then the doubles), the header says 3
+  Layout l(sim.checkpoint_bytes());
+  REQUIRE(l.secs[0].head == "META");
+  auto& meta = l.secs[0].payload;
+  const std::size_t at = meta.size() - 8 - 9 * 8;
+  std::uint64_t count = 0;
+  std::memcpy(&count, meta.data() + at, 8);
+  REQUIRE(count == 9);
+  double carried = 1;
+  std::memcpy(&carried, meta.data() + meta.size() - 8, 8);
+  REQUIRE(carried == 0);
+  count = 8;
+  std::memcpy(meta.data() + at, &count, 8);
+  meta.resize(meta.size() - 8);
+  l.header[8] = static_cast<char>(3);
+  const std::uint64_t sum = io::ckpt::fnv1a(l.header.data(), 24);
+  std::memcpy(l.header.data() + 24, &sum, 8);
+  auto other = scenes::impact_block<double>();
+  other.restore_checkpoint(l.seal(), "v3.ickp");
+  CHECK(other.state_hash() == sim.state_hash());
+  CHECK(other.energy().carried_in == 0);
+  sim.run(100, dt);
+  other.run(100, dt);
+  CHECK(other.state_hash() == sim.state_hash());
 }
 
 TEST_CASE("checkpoint fuzz: thousands of corruptions never crash, hang or over-allocate",

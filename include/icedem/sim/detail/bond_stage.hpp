@@ -237,6 +237,24 @@ class BondStage {
     bulk_ = false;
   }
 
+  /// Particles were removed: map[i] is particle i's new index, or -1. Bonds with a removed end
+  /// go (broken or not); the rest keep their order and state, their ends renumbered.
+  void remap(const std::vector<index_t>& map) {
+    const std::size_t m = store.a.size();
+    std::vector<std::size_t> keep;
+    keep.reserve(m);
+    for (std::size_t k = 0; k < m; ++k)
+      if (map[static_cast<std::size_t>(store.a[k])] >= 0 &&
+          map[static_cast<std::size_t>(store.b[k])] >= 0)
+        keep.push_back(k);
+    field::select(store, keep, m);
+    for (std::size_t k = 0; k < keep.size(); ++k) {
+      store.a[k] = map[static_cast<std::size_t>(store.a[k])];
+      store.b[k] = map[static_cast<std::size_t>(store.b[k])];
+    }
+    clear_pending();
+  }
+
   [[nodiscard]] double energy(const Bond& model) const {
     double be = 0;
     for (index_t k = 0; k < store.size(); ++k)
@@ -288,6 +306,7 @@ class BondStage<S, Bond, false> {
     return std::vector<int>(static_cast<std::size_t>(n), 0);
   }
   void clear_pending() {}
+  void remap(const std::vector<index_t>&) {}
 };
 
 }  // namespace icedem::detail

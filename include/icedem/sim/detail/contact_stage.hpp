@@ -78,6 +78,38 @@ class ContactStage {
     // scope here (about 120 bytes per particle between rebuilds; docs/performance.md)
     recolor(n);
   }
+  /// Particles were removed: map[i] is particle i's new index, or -1; n_new particles remain.
+  /// The neighbour list keeps the pairs of remaining particles with their histories (the next
+  /// rebuild carries them over); the active lists wait for that rebuild.
+  void remap(const std::vector<index_t>& map, index_t n_new) {
+    NeighborList out;
+    out.offset.assign(static_cast<std::size_t>(n_new) + 1, 0);
+    std::vector<Eigen::Index> cols;
+    const index_t rows = nl.rows();
+    for (index_t i = 0; i < rows; ++i) {
+      const index_t ni = map[static_cast<std::size_t>(i)];
+      if (ni < 0) continue;
+      for (index_t q = nl.offset[static_cast<std::size_t>(i)];
+           q < nl.offset[static_cast<std::size_t>(i) + 1]; ++q) {
+        const index_t nj = map[static_cast<std::size_t>(nl.nbr[static_cast<std::size_t>(q)])];
+        if (nj < 0) continue;
+        out.nbr.push_back(nj);  // ascending still: the map keeps the order
+        cols.push_back(static_cast<Eigen::Index>(q));
+      }
+      out.offset[static_cast<std::size_t>(ni) + 1] = static_cast<index_t>(out.nbr.size());
+    }
+    for (std::size_t i = 1; i < out.offset.size(); ++i)
+      out.offset[i] = std::max(out.offset[i], out.offset[i - 1]);
+    Mat3X<S> h(3, static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t q = 0; q < cols.size(); ++q)
+      h.col(static_cast<Eigen::Index>(q)) = hist.col(cols[q]);
+    nl = std::move(out);
+    hist = std::move(h);
+    broken.clear();
+    act_u.clear(), act_v.clear(), act_e.clear(), row.clear();
+    color_offset.assign(1, 0);
+    order.clear();
+  }
   /// The edge colouring of the active pairs (a function of the list alone).
   void recolor(index_t n) {
     std::vector<std::uint64_t> mask;

@@ -36,6 +36,96 @@ void ICEDEM_SIMULATION::add_bonds(
 }
 
 ICEDEM_SIMULATION_TEMPLATE
+index_t ICEDEM_SIMULATION::add_particles(const ParticleStore<S>& more,
+                                         const std::vector<std::pair<index_t, index_t>>& pairs) {
+  const index_t n = p_.size(), m = more.size();
+  if (m == 0 && pairs.empty()) return n;
+  for (index_t i = 0; i < m; ++i) {
+    const std::string at =
+        "add_particles: particle " + std::to_string(i) + " of " + std::to_string(m) + ": ";
+    for (int k = 0; k < 3; ++k) {
+      require_finite(at + "position", static_cast<double>(more.x(k, i)));
+      require_finite(at + "velocity", static_cast<double>(more.v(k, i)));
+      require_finite(at + "angular velocity", static_cast<double>(more.omega(k, i)));
+    }
+    require_positive(at + "radius", static_cast<double>(more.radius[i]));
+    require_positive(at + "mass", static_cast<double>(more.mass[i]));
+  }
+  if constexpr (!bonded)
+    if (!pairs.empty()) throw InputError("add_particles: bonds in a simulation without bonds");
+  const bool was = initialized_;
+  const double before = was && opt_.track_energy ? energy().stored() : 0.0;
+  field::append(p_, more, static_cast<std::size_t>(n), static_cast<std::size_t>(m));
+  if (p_.has_orientation())
+    p_.orientation.resize(static_cast<std::size_t>(n + m), Eigen::Quaternion<S>::Identity());
+  id_t next = p_.next_id();
+  for (index_t i = n; i < n + m; ++i) {
+    p_.id[static_cast<std::size_t>(i)] = next++;
+    p_.f.col(i).setZero();
+    p_.torque.col(i).setZero();
+  }
+  if constexpr (bonded) {
+    try {
+      bonds_.reserve(bonds_.store.a.size() + pairs.size());
+      for (const auto& [i, j] : pairs) bonds_.add_unsorted(i, j, n + m);
+      bonds_.finish(bond_, p_);
+    } catch (...) {
+      // the bond list is as it was (finish() undoes its own); the particles go again
+      std::vector<index_t> keep(static_cast<std::size_t>(n));
+      for (index_t i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = i;
+      field::select(p_, keep, static_cast<std::size_t>(n + m));
+      bonds_.clear_pending();
+      throw;
+    }
+  }
+  p_.set_next_id(next);
+  invalidate();
+  if (was) {
+    initialize();
+    if (opt_.track_energy) ledger_.carried_in += energy().stored() - before;
+  }
+  return n;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+template <class Drop>
+index_t ICEDEM_SIMULATION::remove_particles(Drop&& drop) {
+  const index_t n = p_.size();
+  std::vector<index_t> keep, map(static_cast<std::size_t>(n), -1);
+  keep.reserve(static_cast<std::size_t>(n));
+  for (index_t i = 0; i < n; ++i)
+    if (!drop(i)) {
+      map[static_cast<std::size_t>(i)] = static_cast<index_t>(keep.size());
+      keep.push_back(i);
+    }
+  const auto removed = static_cast<index_t>(n - static_cast<index_t>(keep.size()));
+  if (removed == 0) return 0;
+  if (const auto [k, i] = structures_.dropped_in_contact(map); k >= 0)
+    throw InputError("remove_particles: particle id " +
+                     std::to_string(p_.id[static_cast<std::size_t>(i)]) + " touches structure '" +
+                     structures_.list[static_cast<std::size_t>(k)].name +
+                     "' (only particles off the structures can leave)");
+  const bool was = initialized_;
+  const double before = was && opt_.track_energy ? energy().stored() : 0.0;
+  const auto nn = static_cast<std::size_t>(n);
+  field::select(p_, keep, nn);
+  if (static_cast<std::size_t>(x_build_.cols()) == nn) {
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      x_build_.col(static_cast<Eigen::Index>(k)) = x_build_.col(keep[k]);
+    x_build_.conservativeResize(3, static_cast<Eigen::Index>(keep.size()));
+  }
+  if constexpr (bonded) bonds_.remap(map);
+  if constexpr (contacts_on) contacts_.remap(map, static_cast<index_t>(keep.size()));
+  structures_.remap(map);
+  invalidate();
+  if (was) {
+    initialize();
+    if (opt_.track_energy) ledger_.carried_in += energy().stored() - before;
+  }
+  return removed;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
 TimestepLimit ICEDEM_SIMULATION::timestep_limit() {
   prepare_topology();
   const Contact* c = nullptr;

@@ -252,6 +252,43 @@ class StructureStage {
     for (const auto& s : list) ms = std::max(ms, (s.displacement - s.displacement_at_build).norm());
     return ms;
   }
+  /// The first particle that map drops (map[i] < 0) while it touches a structure (a load on it
+  /// last step, or a tangential history): {structure, candidate index}; {-1, -1} if none.
+  [[nodiscard]] std::pair<std::ptrdiff_t, index_t> dropped_in_contact(
+      const std::vector<index_t>& map) const {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const auto& s = list[k];
+      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+        const auto e = static_cast<Eigen::Index>(q);
+        const bool touching = (e < s.buf_force.cols() && !s.buf_force.col(e).isZero(0)) ||
+                              (e < s.history.cols() && !s.history.col(e).isZero(0));
+        if (touching && map[static_cast<std::size_t>(s.candidates[q])] < 0)
+          return {static_cast<std::ptrdiff_t>(k), s.candidates[q]};
+      }
+    }
+    return {-1, -1};
+  }
+  /// Particles were removed: map[i] is particle i's new index, or -1. The candidates that
+  /// remain keep their histories (the next rebuild carries them over).
+  void remap(const std::vector<index_t>& map) {
+    for (auto& s : list) {
+      std::vector<index_t> cand;
+      std::vector<Eigen::Index> cols;
+      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+        const index_t ni = map[static_cast<std::size_t>(s.candidates[q])];
+        if (ni < 0) continue;
+        cand.push_back(ni);
+        cols.push_back(static_cast<Eigen::Index>(q));
+      }
+      Mat3X<S> h(3, static_cast<Eigen::Index>(cols.size()));
+      for (std::size_t q = 0; q < cols.size(); ++q)
+        h.col(static_cast<Eigen::Index>(q)) = s.history.col(cols[q]);
+      s.candidates = std::move(cand);
+      s.history = std::move(h);
+      s.buf_force.setZero(3, static_cast<Eigen::Index>(s.candidates.size()));
+      s.buf_point.setZero(3, static_cast<Eigen::Index>(s.candidates.size()));
+    }
+  }
   /// New candidates (spheres within their radius + skin of the body), histories carried over.
   void rebuild(const ParticleStore<S>& p, S skin) {
     for (auto& s : list) {
