@@ -32,9 +32,21 @@ inline void add_ice_options(Options& o, const std::string& out_default) {
   o.add("ice-thickness", "0.2", "level ice thickness h [m]", positive_up_to(10));
   o.add("ice-speed", "0.8", "drift speed v [m/s]", positive_up_to(20));
   o.add("duration", "3", "simulated time [s]", within(0, 1e5));
-  o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D",
+  o.add("sheet-length", "0",
+        "sheet length along the drift [m]; 0: v * duration + 1.5 D (with --inflow: 2 L_c)",
         within(0, 1e4));
-  o.add("sheet-width", "0", "sheet width across the drift [m]; 0: 2.5 D", within(0, 1e4));
+  o.add("sheet-width", "0",
+        "sheet width across the drift [m]; 0: 2.5 D (with --inflow: the "
+        "larger of 2.5 D and 2 L_c)",
+        within(0, 1e4));
+  o.flag("inflow",
+         "open boundaries: level ice enters upstream as the sheet advances and leaves past "
+         "--outflow-distance (or off the sheet's lane by more than D), so the sheet's size is "
+         "its own, not the record's");
+  o.add("outflow-distance", "0",
+        "with --inflow: ice leaves this far downstream of the cone's axis [m]; 0: the cone's "
+        "contact radius + 1.5 D",
+        within(0, 1e4));
   o.add("gap", "0.1", "initial gap between the sheet edge and the cone at the waterline [m]",
         within(0, 100));
   o.add("structure-friction", "0.15", "ice-structure friction mu [-]", within(0, 10));
@@ -76,6 +88,8 @@ inline void add_ice_options(Options& o, const std::string& out_default) {
 struct IceScene : scene::LevelIce {
   scene::ConeGeometry cone;
   double duration = 3, sheet_length = 0, sheet_width = 0;  ///< as given (0: the default)
+  bool inflow = false;          ///< --inflow: open boundaries (scene/inflow.hpp)
+  double outflow_distance = 0;  ///< as given (0: the default)
   double gap = 0.1;
   double sigma_f = 0.6e6, E_ice = 0;  ///< ISO 19906 inputs
   double timestep = 0, timestep_fraction = 0.5, contact_steps = 10;
@@ -95,6 +109,30 @@ struct IceScene : scene::LevelIce {
         OscillatorParams<double>::from_frequency(mount_frequency, mount_damping, mount_mass));
   }
   [[nodiscard]] double r_contact() const { return contact_radius(cone); }
+  /// Croasdale's characteristic length of the ice, [E h^3 / (12 rho_w g (1 - nu^2))]^(1/4)
+  /// with ISO's nu = 0.3 and this scene's E (the --ice-modulus ISO is given) [m].
+  [[nodiscard]] double characteristic_length() const {
+    const double nu = 0.3;
+    return std::pow(E_ice * h * h * h / (12 * rho_w * standard_gravity * (1 - nu * nu)), 0.25);
+  }
+  /// The sheet's length and width: as given, or the defaults (closed: the record's travel
+  /// plus 1.5 D by 2.5 D; with --inflow, from L_c: 2 L_c by the larger of 2.5 D and 2 L_c).
+  [[nodiscard]] double sheet_length_or_default() const {
+    if (sheet_length > 0) return sheet_length;
+    return inflow ? 2 * characteristic_length() : v * duration + 1.5 * cone.D;
+  }
+  [[nodiscard]] double sheet_width_or_default() const {
+    if (sheet_width > 0) return sheet_width;
+    return inflow ? std::max(2.5 * cone.D, 2 * characteristic_length()) : 2.5 * cone.D;
+  }
+  /// With --inflow: where the ice leaves (x downstream of the cone's axis) [m].
+  [[nodiscard]] double outflow_x() const {
+    return outflow_distance > 0 ? outflow_distance : r_contact() + 1.5 * cone.D;
+  }
+  /// With --inflow: pieces pushed off the lane of a sheet of width W leave beyond |y| of half
+  /// its width plus two spheres: beside the sheet they lie in open water, at rest in still
+  /// water, and nothing brings them back to the cone [m].
+  [[nodiscard]] double outflow_y(double W) const { return 0.5 * W + 2 * d; }
 };
 
 /// ISO 19906 for the scene, computed before anything is built: inputs the standard cannot take
@@ -189,6 +227,11 @@ inline IceScene read_ice_scene(Options& o) {
         ": ice must be lighter than water (--water-density = " + o.str("water-density") + ")");
   s.sheet_length = o.non_negative("sheet-length");
   s.sheet_width = o.non_negative("sheet-width");
+  s.inflow = o.flag_value("inflow");
+  s.outflow_distance = o.non_negative("outflow-distance");
+  if (!s.inflow && s.outflow_distance > 0)
+    throw UsageError("--outflow-distance = " + o.str("outflow-distance") +
+                     ": needs --inflow (a closed sheet has no outflow)");
   s.gap = o.non_negative("gap");
   s.threads = static_cast<int>(o.integer("threads", 0, 1024));
   if (s.threads > 0) set_threads(s.threads);
@@ -270,6 +313,11 @@ inline IceScene read_ice_scene(Options& o) {
              " m, d = " + Json::num(s.d) +
              " m in docs/calibration/cone; the option defaults are used (calibrate: "
              "docs/calibration.md)\n";
+  if (s.inflow && s.outflow_distance > 0 && s.outflow_distance < s.r_contact() + 2 * s.d)
+    throw UsageError("--outflow-distance = " + o.str("outflow-distance") +
+                     ": the ice would leave while on the cone (at least its contact radius + 2 "
+                     "d = " +
+                     Json::num(s.r_contact() + 2 * s.d) + " m)");
   s.out = prepare_out(o);  // the last check: a refused run creates nothing
   return s;
 }
@@ -398,6 +446,7 @@ inline void put_energy(Json& j, const EnergyLedger& e, const EnergyLedger& e0, d
   j.set("energy_structure_kinetic_j", e.structure_kinetic);
   j.set("energy_structure_spring_j", e.structure_elastic);
   j.set("energy_dissipated_structure_j", e.dissipated_structure);
+  j.set("energy_carried_in_j", e.carried_in);  // by the ice entering and leaving (--inflow)
 }
 
 /// The structure's mount in a summary (null for a rigid structure).

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <icedem/analysis/response.hpp>
 #include <icedem/analysis/statistics.hpp>
+#include <icedem/scene/inflow.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -40,6 +41,16 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     using Sim = std::decay_t<decltype(*sim)>;
     const auto shape = sc.cone.at(0, 0);
     const std::size_t cone = sim->add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+    // --inflow: the edge is where the sheet was built (before any restart), ice leaves past
+    // outflow_x() or off the sheet's lane (outflow_y()); both act between steps
+    std::function<void(Sim&)> between;
+    if (sc.inflow) {
+      between = [in = scene::SheetInflow::of(*sim, sc.sheet.lattice, sc.d, sc.v),
+                 out = scene::SheetOutflow{sc.outflow_x(), 0.0, sc.outflow_y(W)}](Sim& s) {
+        in.apply(s);
+        out.apply(s);
+      };
+    }
     // a compliant cone: the leg on a linear oscillator in x and y (--structure-frequency)
     if (sc.compliant()) sim->add_mount(sc.mount_params(), {cone});
     const auto plan = cli::plan_steps(sc, *sim, sc.duration);
@@ -80,7 +91,7 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
           if (resp && s.steps() % plan.every == 0) resp->sample(s);
           progress(s);
         },
-        run, start > 0);
+        run, start > 0, between);
     if (resp) resp->close();
 
     // the statistics leave out the first impact of the square-cut edge (the sheet's first
@@ -176,6 +187,10 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     j.set("statistics_from_s", t_settled);
     j.set("sheet_length_m", Ls);
     j.set("sheet_width_m", W);
+    j.set("inflow", sc.inflow);
+    j.set_or_na("outflow_x_m", sc.inflow ? sc.outflow_x() : NAN);
+    j.set_or_na("outflow_y_m", sc.inflow ? sc.outflow_y(W) : NAN);
+    j.set("characteristic_length_m", sc.characteristic_length());
     j.set("flexural_strength_pa", sc.sigma_f);
     j.set("bond_tensile_strength_pa", sc.mc.tensile_strength);
     j.set("bond_shear_strength_pa", sc.mc.shear_strength);
@@ -225,8 +240,7 @@ int main(int argc, char** argv) {
     const cli::IceScene sc = cli::read_ice_scene(o);
     if (!(sc.duration > 0))
       throw cli::UsageError("--duration = " + o.str("duration") + ": must be > 0");
-    const double Ls = sc.sheet_length > 0 ? sc.sheet_length : sc.v * sc.duration + 1.5 * sc.cone.D;
-    const double W = sc.sheet_width > 0 ? sc.sheet_width : 2.5 * sc.cone.D;
+    const double Ls = sc.sheet_length_or_default(), W = sc.sheet_width_or_default();
     cli::check_particles(cli::sheet_particles(sc, Ls, W),
                          "--sheet-length = " + cli::Json::num(Ls) +
                              " m, --sheet-width = " + cli::Json::num(W) + " m (the sheet)");

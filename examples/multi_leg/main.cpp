@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
           "with --structure-frequency: deck (one mount carries every leg: the jacket's sway, two "
           "degrees of freedom) or legs (each leg on its own mount)");
     if (!o.parse(argc, argv)) return 0;
+    if (o.flag_value("inflow"))
+      throw cli::UsageError("--inflow: multi_leg has no open boundaries yet (cone_ice has)");
     auto sc = cli::read_ice_scene(o);
     const std::string mount_kind = o.str("structure-mount");
     if (mount_kind != "deck" && mount_kind != "legs")

@@ -60,6 +60,57 @@ TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
   CHECK(jb.at("simulated_s") == ja.at("simulated_s"));
 }
 
+TEST_CASE("cone_ice --inflow: ice enters upstream and leaves downstream, and restarts bitwise",
+          "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path a = work_dir() / "inflow", b = work_dir() / "inflow_restarted";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  // the tiny scene on a sheet 0.8 m long and 1.2 m wide (8 x 12 spheres) for 2.5 s: the sheet
+  // travels 2 m, 2.5 sheet lengths; ice leaves 0.6 m past the cone's axis or 0.2 m off the
+  // sheet's lane
+  auto args = tiny_ice_scene(a, "2.5", "2");
+  const std::vector<std::string> open = {
+      "--inflow", "--sheet-length",     "0.8",  "--sheet-width", "1.2", "--outflow-distance",
+      "0.6",      "--checkpoint-every", "40000"};
+  args.insert(args.end(), open.begin(), open.end());
+  const auto ja = check_summary(
+      run(args, "inflow"), a,
+      {"inflow", "outflow_x_m", "particles", "energy_carried_in_j", "energy_balance_error",
+       "state_hash", "characteristic_length_m", "outflow_y_m"});
+  CHECK(ja.at("inflow") == "true");
+  CHECK(std::stod(ja.at("outflow_x_m")) == Approx(0.6));
+  CHECK(std::stod(ja.at("outflow_y_m")) == Approx(0.8));
+  // the sheet's size is its own: fewer spheres at the end than the closed sheet this record
+  // needs (v T + 1.5 D = 2.9 m: 29 x 12 = 348; 241 here), yet ice has entered (the sheet had
+  // 96). The count is not constant: broken ice rafts in front of this small cone and stays
+  // there (nothing clears it in still water), as it does on the closed sheet.
+  const long n = std::stol(ja.at("particles"));
+  INFO("particles at the end: " << n);
+  CHECK(n < 29 * 12);
+  CHECK(n > 96);
+  // the ice that entered and left is booked; the ledger closes to 1 % of the turnover; nothing
+  // is flung off; the contact is resolved (the closed scene's checks hold here too)
+  CHECK(std::stod(ja.at("energy_carried_in_j")) != 0);
+  CHECK(std::stod(ja.at("energy_balance_error")) <= 0.01);
+  CHECK(std::stod(ja.at("max_speed_over_drift")) <= 10);
+  CHECK(std::stod(ja.at("timestep_over_contact_time")) <= 0.1 * (1 + 1e-12));
+  CHECK(std::stod(ja.at("peak_force_x_n")) > 0);
+  REQUIRE(fs::exists(a / "checkpoint.ickp"));
+  fs::create_directories(b);
+  fs::copy_file(a / "checkpoint.ickp", b / "start.ickp");
+  auto rargs = tiny_ice_scene(b, "2.5", "2");
+  rargs.insert(rargs.end(), open.begin(), open.end() - 2);
+  rargs.insert(rargs.end(), {"--restart", (b / "start.ickp").string()});
+  const auto jb = check_summary(run(rargs, "inflow_restarted"), b);
+  CHECK(jb.at("state_hash") == ja.at("state_hash"));
+  CHECK(jb.at("particles") == ja.at("particles"));
+  CHECK(jb.at("energy_carried_in_j") == ja.at("energy_carried_in_j"));
+}
+
 TEST_CASE("cone_ice --seeds: one run per seed, the ensemble's loads with 95 % intervals",
           "[regression][examples]") {
   if (!have_bin_dir) {

@@ -227,24 +227,29 @@ struct RunResult {
     return b;
   }
   void restore(const std::string& b) {
-    if (b.size() != sizeof vmax + sizeof energy_start)
+    // a record written before the ledger had carried_in (its last member) is one double short
+    const std::size_t full = sizeof vmax + sizeof energy_start, old = full - sizeof(double);
+    if (b.size() != full && b.size() != old)
       throw InputError("run record: " + std::to_string(b.size()) + " bytes, expected " +
-                       std::to_string(sizeof vmax + sizeof energy_start));
+                       std::to_string(full));
+    energy_start = EnergyLedger{};
     std::memcpy(&vmax, b.data(), sizeof vmax);
-    std::memcpy(&energy_start, b.data() + sizeof vmax, sizeof energy_start);
+    std::memcpy(&energy_start, b.data() + sizeof vmax, b.size() - sizeof vmax);
   }
 };
 
 /// The time loop up to step `steps`: steps of dt, loads accumulated every step and sampled
-/// every `every` steps, frames when the series is given, progress(sim) after every step. A run
+/// every `every` steps, frames when the series is given, progress(sim) after every step, then
+/// between(sim) when given (open boundaries: particles added or removed between steps). A run
 /// restored from a checkpoint (resumed: r and rec restored from its payload) first completes
 /// the step the checkpoint was written in (the checkpoint is taken inside the step, before the
-/// records of it), then goes on: the records, the frames and r come out as an uninterrupted
-/// run's.
+/// records of it and before between), then goes on: the records, the frames and r come out as
+/// an uninterrupted run's.
 template <class Sim, class Progress>
 void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
                   load::LoadRecorder& rec, io::FrameSeries<Sim>* frames, Progress&& progress,
-                  RunResult& r, bool resumed = false) {
+                  RunResult& r, bool resumed = false,
+                  const std::function<void(Sim&)>& between = {}) {
   // a simulation restored from a checkpoint is initialized already and goes on from the step
   // it holds: initializing it again would rebuild its neighbour lists
   if (!sim.initialized()) sim.initialize();
@@ -262,6 +267,7 @@ void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
   };
   if (resumed) {
     after_step(sim.steps());
+    if (between) between(sim);
   } else {
     r.vmax = 0;
     r.energy_start = sim.energy();
@@ -272,12 +278,13 @@ void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
     sim.step(dt);
     after_step(st);
     progress(sim);
+    if (between) between(sim);
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.close();
   const auto e = sim.energy();
   r.energy_end = e;
-  const double turnover = e.dissipated() + std::abs(e.work_in());
+  const double turnover = e.dissipated() + std::abs(e.work_in()) + std::abs(e.carried_in);
   r.energy_balance_error = turnover > 0 ? std::abs(e.total() - e0_total) / turnover : 0.0;
 }
 
