@@ -3,6 +3,9 @@
 # Test categories (CTest labels): unit, property, regression, package.
 # Catch2 test cases tagged [slow] are registered with the name prefix
 # "slow:" and the extra label "slow"; the test presets exclude label "slow".
+# Cases tagged [heavy] (physics oracles of a minute or more under the sanitizers, whose code
+# paths cheaper tests cover) get the extra label "heavy": the optimised presets run them, the
+# asan preset leaves them out.
 
 find_package(Catch2 REQUIRED)
 include(Catch)
@@ -49,9 +52,13 @@ icedem_target_sanitizers(icedem_catch_main)
 # package.test_names_discoverable refuses such names.
 function(icedem_discover_tests tgt category)
   catch_discover_tests(${tgt}
-    TEST_SPEC "~[slow]~[.]"
+    TEST_SPEC "~[slow]~[.]~[heavy]"
     EXTRA_ARGS --warn NoTests
     TEST_LIST ${tgt}_FAST_TESTS)
+  catch_discover_tests(${tgt}
+    TEST_SPEC "[heavy]~[slow]~[.]"
+    EXTRA_ARGS --warn NoTests
+    TEST_LIST ${tgt}_HEAVY_TESTS)
   catch_discover_tests(${tgt}
     TEST_SPEC "[slow]"
     TEST_PREFIX "slow:"
@@ -62,10 +69,13 @@ function(icedem_discover_tests tgt category)
     "if(${tgt}_FAST_TESTS)\n"
     "  set_tests_properties(\${${tgt}_FAST_TESTS} PROPERTIES LABELS \"${category}\")\n"
     "endif()\n"
+    "if(${tgt}_HEAVY_TESTS)\n"
+    "  set_tests_properties(\${${tgt}_HEAVY_TESTS} PROPERTIES LABELS \"${category};heavy\")\n"
+    "endif()\n"
     "if(${tgt}_SLOW_TESTS)\n"
     "  set_tests_properties(\${${tgt}_SLOW_TESTS} PROPERTIES LABELS \"${category};slow\")\n"
     "endif()\n")
-  # Must come after the two include files added by catch_discover_tests().
+  # Must come after the include files added by catch_discover_tests().
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_labels_file}")
 endfunction()
 

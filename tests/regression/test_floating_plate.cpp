@@ -26,6 +26,10 @@
 //   and sinks as an orthotropic plate (the second case).
 // The issue asks for 10 %; the first case's second check holds it to 3 %, the size of the
 // effects above.
+//
+// Cost: ~5 s each in an optimised build on 2 threads, ~4 min under the sanitizers: the cases
+// are tagged [heavy] (label "heavy": the test and release presets run them, the asan preset
+// leaves them out; the floating strip and the inflow tests run the same code paths there).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <icedem/bond/parallel_bond.hpp>
@@ -209,7 +213,7 @@ PointLoad point_load(double kappa) {
 }  // namespace
 
 TEST_CASE("floating plate under a point load sinks P / (8 sqrt(k D)) (Hetényi)",
-          "[regression][water][floating_plate]") {
+          "[regression][water][floating_plate][heavy]") {
   // k_s = k_n: the simple-cubic layer's in-plane shear modulus is k_s A / (2 d) = E / 2, the
   // isotropic G = E / (2 (1 + nu)) at its nu = 0: the lattice is an isotropic plate
   const auto r = point_load(1.0);
@@ -226,7 +230,7 @@ TEST_CASE("floating plate under a point load sinks P / (8 sqrt(k D)) (Hetényi)"
 TEST_CASE(
     "floating plate at k_n / k_s = 2.5 (the default): soft in twisting, sinks as an "
     "orthotropic plate",
-    "[regression][water][floating_plate]") {
+    "[regression][water][floating_plate][heavy]") {
   // k_s = k_n / kappa makes the layer's in-plane shear modulus E / (2 kappa): the plate's
   // twisting rigidity H = 2 D_xy = D / kappa instead of D. A plate with D_x = D_y = D and H
   // has the directional rigidity D (1 + (H / D - 1) sin^2(2 theta) / 2) in Fourier space, and
