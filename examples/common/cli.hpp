@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <icedem/core/dispatch.hpp>
 #include <icedem/core/error.hpp>
 #include <icedem/io/atomic_file.hpp>
 #include <icedem/particles/packing.hpp>
@@ -566,6 +567,7 @@ int guarded_main(const char* prog, F&& body) {
     return s;
   };
   try {
+    icedem::cpu::check_environment();  // before anything is read or written
     const int rc = body();
     start_log();
     return rc;

@@ -1,6 +1,8 @@
 // The cone_ice example (the main job) on a tiny, short scene: the summary keys the issue lists,
 // the load CSV, a restart from a checkpoint continuing bitwise (same state hash as the
 // uninterrupted run), and bad input exiting with status 2 and one line naming the option.
+#include <cstdlib>
+
 #include "../common/example_run.hpp"
 
 namespace {
@@ -184,4 +186,20 @@ TEST_CASE("cone_ice refuses bad input with status 2 and one line", "[regression]
     CHECK(r.out.empty());
     CHECK(!fs::exists(out / "summary.json"));
   }
+  // an ICEDEM_SIMD value the build does not know: refused before anything is written
+  const char* was = std::getenv("ICEDEM_SIMD");
+  const std::string saved = was ? was : "";
+  ::setenv("ICEDEM_SIMD", "avx512", 1);
+  const fs::path out = work_dir() / "bad_simd";
+  fs::remove_all(out);
+  const Result r = run({"--out", out.string(), "--no-plot", "--duration", "0.01"}, "bad_simd");
+  if (was)
+    ::setenv("ICEDEM_SIMD", saved.c_str(), 1);
+  else
+    ::unsetenv("ICEDEM_SIMD");
+  INFO("stderr '" << r.err << "'");
+  CHECK(r.rc == 2);
+  CHECK(count_lines(r.err) == 1);
+  CHECK(r.err.rfind("cone_ice: ICEDEM_SIMD = 'avx512'", 0) == 0);
+  CHECK(!fs::exists(out));
 }

@@ -10,13 +10,18 @@
 // square root are correctly rounded at every width. A run gives the same state hash on either
 // path (tests/unit/core/test_dispatch.cpp checks it on a breaking bonded scene).
 //
-// ICEDEM_SIMD=sse2 in the environment keeps a process on the baseline (read once), and
-// cpu::set_simd_level() sets the level from a program or a benchmark: both for side-by-side
-// timing.
+// ICEDEM_SIMD=sse2 (or baseline) in the environment keeps a process on the baseline (read
+// once), avx2 or an empty value leaves it on what the CPU has, and cpu::set_simd_level() sets the
+// level from a program or a benchmark: both for side-by-side timing. Any other value is refused
+// (cpu::check_environment(), called by the Simulation constructor and the programs: an
+// InputError naming it) rather than ignored.
 // Builds that already target AVX2 or wider (-march=native), other compilers and other
 // architectures compile no clones (ICEDEM_X86_DISPATCH is 0) and always run the one version.
 #include <cstdlib>
 #include <cstring>
+#include <string>
+
+#include "error.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__) && \
     !defined(ICEDEM_NO_DISPATCH) && !defined(__SANITIZE_ADDRESS__)
@@ -52,7 +57,13 @@ namespace detail {
 #endif
   return SimdLevel::baseline;
 }
-/// The CPU's level, or the baseline when ICEDEM_SIMD says sse2 (another value: no cap).
+/// Whether v is a value of ICEDEM_SIMD this build knows.
+[[nodiscard]] inline bool known_setting(const char* v) noexcept {
+  for (const char* k : {"", "sse2", "baseline", "avx2"})
+    if (std::strcmp(v, k) == 0) return true;
+  return false;
+}
+/// The CPU's level, or the baseline when ICEDEM_SIMD says sse2 (avx2 or empty: no cap).
 [[nodiscard]] inline SimdLevel initial() noexcept {
   SimdLevel l = detect();
   if (const char* e = std::getenv("ICEDEM_SIMD")) {
@@ -67,6 +78,16 @@ inline SimdLevel& current() noexcept {
   return l;
 }
 }  // namespace detail
+
+/// Throws InputError when ICEDEM_SIMD holds a value this build does not know (it would
+/// otherwise be ignored silently).
+inline void check_environment() {
+  const char* e = std::getenv("ICEDEM_SIMD");
+  if (e && !detail::known_setting(e))
+    throw InputError("ICEDEM_SIMD = '" + std::string(e) +
+                     "': must be sse2 (or baseline: the SSE2 code), avx2 or empty (the widest unit "
+                     "the CPU has)");
+}
 
 /// The widest level this CPU supports.
 [[nodiscard]] inline SimdLevel supported() noexcept {

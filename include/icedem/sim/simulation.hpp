@@ -39,6 +39,7 @@
 #include "../broadphase/neighbor_list.hpp"
 #include "../contact/contact_law.hpp"
 #include "../contact/linear.hpp"
+#include "../core/dispatch.hpp"
 #include "../core/error.hpp"
 #include "../core/fields.hpp"
 #include "../core/parallel.hpp"
@@ -93,6 +94,7 @@ class Simulation {
         integrator_(std::move(integrator)),
         opt_(std::move(options)) {
     opt_.validate();
+    cpu::check_environment();
   }
 
   // ---------------------------------------------------------------- access

@@ -3,11 +3,13 @@
 // breaking run on 1 and 2 threads; the scan finds every Inf and NaN wherever it sits.
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <cstdlib>
 #include <icedem/core/dispatch.hpp>
 #include <icedem/core/parallel.hpp>
 #include <icedem/scene/plate.hpp>
 #include <icedem/sim/detail/watchdog.hpp>
 #include <limits>
+#include <string>
 
 using namespace icedem;
 
@@ -67,6 +69,28 @@ TEST_CASE("dispatch: ICEDEM_SIMD levels and set_simd_level stay within what the 
   CHECK(cpu::set_simd_level(cpu::SimdLevel::avx2) == cpu::supported());
   CHECK(std::string(cpu::name(cpu::SimdLevel::baseline)) == "sse2");
   CHECK(std::string(cpu::name(cpu::SimdLevel::avx2)) == "avx2");
+}
+
+TEST_CASE("dispatch: an ICEDEM_SIMD value the build does not know is refused, not ignored",
+          "[unit][core][dispatch]") {
+  const char* was = std::getenv("ICEDEM_SIMD");
+  const std::string saved = was ? was : "";
+  for (const char* ok : {"sse2", "baseline", "avx2", ""}) {
+    ::setenv("ICEDEM_SIMD", ok, 1);
+    CHECK_NOTHROW(cpu::check_environment());
+  }
+  ::setenv("ICEDEM_SIMD", "avx512", 1);
+  CHECK_THROWS_WITH(cpu::check_environment(),
+                    Catch::Matchers::Contains("ICEDEM_SIMD = 'avx512': must be sse2"));
+  // and a simulation refuses to start under it
+  plate::Spec sp;
+  sp.nx = 4, sp.ny = 4, sp.nz = 2;
+  CHECK_THROWS_AS(plate::make(sp), InputError);
+  if (was)
+    ::setenv("ICEDEM_SIMD", saved.c_str(), 1);
+  else
+    ::unsetenv("ICEDEM_SIMD");
+  CHECK_NOTHROW(cpu::check_environment());
 }
 
 TEMPLATE_TEST_CASE("watchdog scan: all_finite finds one Inf or NaN anywhere, passes extremes",
