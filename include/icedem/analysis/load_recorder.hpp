@@ -14,6 +14,7 @@
 #include "../core/error.hpp"
 #include "../core/types.hpp"
 #include "../io/csv.hpp"
+#include "../io/record_bytes.hpp"
 
 namespace icedem::load {
 
@@ -74,63 +75,40 @@ class LoadRecorder {
   /// Everything recorded so far (series, the open step group, the CSV rows), as bytes a
   /// checkpoint can carry; restore() of them continues the record as if it had never stopped.
   [[nodiscard]] std::string state() const {
-    std::string b;
-    auto put = [&b](const void* d, std::size_t n) { b.append(static_cast<const char*>(d), n); };
-    auto put_vec = [&](const std::vector<double>& v) {
-      const std::uint64_t n = v.size();
-      put(&n, sizeof n);
-      put(v.data(), n * sizeof(double));
-    };
-    const std::uint64_t k = ids_.size();
-    put(&k, sizeof k);
-    put(&n_, sizeof n_);
-    put_vec(t_);
+    io::RecordWriter w;
+    w.value(static_cast<std::uint64_t>(ids_.size()));
+    w.value(n_);
+    w.vec(t_);
     for (std::size_t i = 0; i < ids_.size(); ++i) {
-      put_vec(series_[i].fx), put_vec(series_[i].fy), put_vec(series_[i].fz);
-      put(acc_[i].f.data(), 3 * sizeof(double));
-      put(&acc_[i].my, sizeof(double));
-      const std::string body = csv_[i] ? csv_[i]->body() : std::string();
-      const std::uint64_t rows = csv_[i] ? csv_[i]->rows() : 0, len = body.size();
-      put(&rows, sizeof rows);
-      put(&len, sizeof len);
-      b += body;
+      w.vec(series_[i].fx), w.vec(series_[i].fy), w.vec(series_[i].fz);
+      w.raw(acc_[i].f.data(), 3 * sizeof(double));
+      w.value(acc_[i].my);
+      w.value(static_cast<std::uint64_t>(csv_[i] ? csv_[i]->rows() : 0));
+      w.bytes(csv_[i] ? csv_[i]->body() : std::string());
     }
-    return b;
+    return w.str();
   }
   /// The record state() wrote (InputError if it does not fit this recorder).
   void restore(const std::string& b) {
-    std::size_t at = 0;
-    auto get = [&](void* d, std::size_t n) {
-      if (b.size() - at < n) throw InputError("load recorder state: truncated");
-      std::memcpy(d, b.data() + at, n);
-      at += n;
-    };
-    auto get_vec = [&](std::vector<double>& v) {
-      std::uint64_t n = 0;
-      get(&n, sizeof n);
-      if (n > (b.size() - at) / sizeof(double)) throw InputError("load recorder state: truncated");
-      v.resize(static_cast<std::size_t>(n));
-      get(v.data(), v.size() * sizeof(double));
-    };
+    io::RecordReader r(b, "load recorder state");
     std::uint64_t k = 0;
-    get(&k, sizeof k);
+    r.value(k);
     if (k != ids_.size())
-      throw InputError("load recorder state: " + std::to_string(k) + " structures, this one has " +
-                       std::to_string(ids_.size()));
-    get(&n_, sizeof n_);
-    get_vec(t_);
+      r.fail(std::to_string(k) + " structures, this one has " + std::to_string(ids_.size()));
+    r.value(n_);
+    r.vec(t_);
     for (std::size_t i = 0; i < ids_.size(); ++i) {
-      get_vec(series_[i].fx), get_vec(series_[i].fy), get_vec(series_[i].fz);
-      get(acc_[i].f.data(), 3 * sizeof(double));
-      get(&acc_[i].my, sizeof(double));
+      r.vec(series_[i].fx), r.vec(series_[i].fy), r.vec(series_[i].fz);
+      r.raw(acc_[i].f.data(), 3 * sizeof(double));
+      r.value(acc_[i].my);
       std::uint64_t rows = 0, len = 0;
-      get(&rows, sizeof rows);
-      get(&len, sizeof len);
-      if (len > b.size() - at) throw InputError("load recorder state: truncated");
-      if (csv_[i]) csv_[i]->append_rows(b.substr(at, static_cast<std::size_t>(len)), rows);
-      at += static_cast<std::size_t>(len);
+      r.value(rows);
+      r.value(len);
+      if (len > r.left()) r.fail("truncated");
+      const std::string body = r.bytes(static_cast<std::size_t>(len));
+      if (csv_[i]) csv_[i]->append_rows(body, rows);
     }
-    if (at != b.size()) throw InputError("load recorder state: bytes left over");
+    r.expect_end();
   }
   struct Series {
     std::vector<double> fx, fy, fz;

@@ -16,6 +16,7 @@
 #include "../core/error.hpp"
 #include "../core/types.hpp"
 #include "../io/csv.hpp"
+#include "../io/record_bytes.hpp"
 
 namespace icedem::load {
 
@@ -56,45 +57,26 @@ class ResponseRecorder {
 
   /// The record so far as bytes a checkpoint can carry (restore() continues it).
   [[nodiscard]] std::string state() const {
-    std::string b;
-    auto put_vec = [&b](const std::vector<double>& v) {
-      const std::uint64_t n = v.size();
-      b.append(reinterpret_cast<const char*>(&n), sizeof n);
-      b.append(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
-    };
-    put_vec(t_);
-    for (const auto& y : y_) put_vec(y);
-    const std::string body = csv_ ? csv_->body() : std::string();
-    const std::uint64_t rows = csv_ ? csv_->rows() : 0, len = body.size();
-    b.append(reinterpret_cast<const char*>(&rows), sizeof rows);
-    b.append(reinterpret_cast<const char*>(&len), sizeof len);
-    return b + body;
+    io::RecordWriter w;
+    w.vec(t_);
+    for (const auto& y : y_) w.vec(y);
+    w.value(static_cast<std::uint64_t>(csv_ ? csv_->rows() : 0));
+    w.bytes(csv_ ? csv_->body() : std::string());
+    return w.str();
   }
   void restore(const std::string& b) {
-    std::size_t at = 0;
-    auto get = [&](void* d, std::size_t n) {
-      if (b.size() - at < n) throw InputError("response recorder state: truncated");
-      std::memcpy(d, b.data() + at, n);
-      at += n;
-    };
-    auto get_vec = [&](std::vector<double>& v) {
-      std::uint64_t n = 0;
-      get(&n, sizeof n);
-      if (n > (b.size() - at) / sizeof(double))
-        throw InputError("response recorder state: truncated");
-      v.resize(static_cast<std::size_t>(n));
-      get(v.data(), v.size() * sizeof(double));
-    };
-    get_vec(t_);
+    io::RecordReader r(b, "response recorder state");
+    r.vec(t_);
     for (auto& y : y_) {
-      get_vec(y);
-      if (y.size() != t_.size()) throw InputError("response recorder state: ragged channels");
+      r.vec(y);
+      if (y.size() != t_.size()) r.fail("ragged channels");
     }
     std::uint64_t rows = 0, len = 0;
-    get(&rows, sizeof rows);
-    get(&len, sizeof len);
-    if (len != b.size() - at) throw InputError("response recorder state: truncated");
-    if (csv_) csv_->append_rows(b.substr(at), rows);
+    r.value(rows);
+    r.value(len);
+    if (len != r.left()) r.fail("truncated");
+    const std::string body = r.bytes(static_cast<std::size_t>(len));
+    if (csv_) csv_->append_rows(body, rows);
   }
 
  private:

@@ -31,6 +31,7 @@
 #include "../contact/linear.hpp"
 #include "../forces/body_forces.hpp"
 #include "../forces/damping.hpp"
+#include "../io/record_bytes.hpp"
 #include "../particles/packing.hpp"
 #include "../sim/simulation.hpp"
 
@@ -205,39 +206,21 @@ inline LineFit rising_fit(const std::vector<double>& x, const std::vector<double
 /// index; read_history() fills them back (InputError when the bytes do not fit).
 inline std::string write_history(const std::vector<const std::vector<double>*>& series, double peak,
                                  std::size_t ipeak) {
-  std::string b;
-  auto put = [&b](const void* d, std::size_t n) { b.append(static_cast<const char*>(d), n); };
-  for (const auto* v : series) {
-    const std::uint64_t n = v->size();
-    put(&n, sizeof n);
-    put(v->data(), v->size() * sizeof(double));
-  }
-  const std::uint64_t ip = ipeak;
-  put(&peak, sizeof peak);
-  put(&ip, sizeof ip);
-  return b;
+  io::RecordWriter w;
+  for (const auto* v : series) w.vec(*v);
+  w.value(peak);
+  w.value(static_cast<std::uint64_t>(ipeak));
+  return w.str();
 }
 inline void read_history(const std::string& b, const std::vector<std::vector<double>*>& series,
                          double& peak, std::size_t& ipeak) {
-  std::size_t at = 0;
-  auto get = [&](void* d, std::size_t n) {
-    if (b.size() - at < n) throw InputError("lab test history: truncated");
-    std::memcpy(d, b.data() + at, n);
-    at += n;
-  };
-  for (auto* v : series) {
-    std::uint64_t n = 0;
-    get(&n, sizeof n);
-    if (n > (b.size() - at) / sizeof(double)) throw InputError("lab test history: truncated");
-    v->resize(static_cast<std::size_t>(n));
-    get(v->data(), v->size() * sizeof(double));
-  }
+  io::RecordReader r(b, "lab test history");
+  for (auto* v : series) r.vec(*v);
   std::uint64_t ip = 0;
-  get(&peak, sizeof peak);
-  get(&ip, sizeof ip);
+  r.value(peak);
+  r.value(ip);
   ipeak = static_cast<std::size_t>(ip);
-  if (at != b.size() || (!series.empty() && ipeak > series[0]->size()))
-    throw InputError("lab test history: inconsistent");
+  if (r.left() != 0 || (!series.empty() && ipeak > series[0]->size())) r.fail("inconsistent");
 }
 
 }  // namespace icedem::scene
