@@ -8,6 +8,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -17,7 +18,9 @@ namespace icedem::io {
 /// Appends values and vectors to a byte string.
 class RecordWriter {
  public:
-  void raw(const void* d, std::size_t n) { b_.append(static_cast<const char*>(d), n); }
+  void raw(const void* d, std::size_t n) {
+    if (n > 0) b_.append(static_cast<const char*>(d), n);
+  }
   template <class T>
   void value(const T& v) {
     raw(&v, sizeof v);
@@ -43,9 +46,11 @@ class RecordWriter {
 class RecordReader {
  public:
   RecordReader(const std::string& b, std::string what) : b_(b), what_(std::move(what)) {}
+  /// Not from a temporary: the reader reads the bytes in place.
+  RecordReader(std::string&&, std::string) = delete;
   void raw(void* d, std::size_t n) {
     if (left() < n) fail("truncated");
-    std::memcpy(d, b_.data() + at_, n);
+    if (n > 0) std::memcpy(d, b_.data() + at_, n);  // (an empty vector's data() may be null)
     at_ += n;
   }
   template <class T>

@@ -74,7 +74,8 @@ TEST_CASE("record bytes: every cut of a record and a huge count are refused by n
   std::vector<double> v;
   CHECK_THROWS_WITH(r.vec(v), Contains("test record: truncated"));
   // bytes left over
-  io::RecordReader extra(b + "x", "test record");
+  const std::string longer = b + "x";
+  io::RecordReader extra(longer, "test record");
   std::uint64_t k = 0;
   extra.value(k);
   CHECK_THROWS_WITH(extra.expect_end(), Contains("test record: bytes left over"));
