@@ -27,6 +27,8 @@ struct ImpactSpec {
   double gap = 0.1;          ///< distance of the block's lower corner from the plate [m]
   double strength = 0.6e6;   ///< bond tensile and shear strength [Pa]
   double scatter_cov = 0.2;  ///< per-bond strength scatter (exercises the scale arrays)
+  double skin = -1;          ///< Verlet skin [m] (SimulationOptions::skin; < 0: its default)
+  bool compression_contact = false;  ///< contacts act beside intact bonds in compression
 };
 
 /// A bonded simple-cubic block (n^3 spheres of ice, every lattice neighbour bonded, Mohr-Coulomb
@@ -46,10 +48,14 @@ ImpactSim<S, Integrator, Body> impact_block(const ImpactSpec& sp = {}) {
   bp.scatter.kind = StrengthScatter::Kind::normal;
   bp.scatter.spread = sp.scatter_cov;
   bp.scatter.seed = 3;
+  bp.keep_compression_contact = sp.compression_contact;
   typename MohrCoulomb<S>::params mc{S(sp.strength), S(sp.strength), S(0.3)};
   typename LinearContact<S>::params cp{S(1e7), S(4e6), S(0.3), S(0.5)};
+  SimulationOptions so;
+  so.skin = sp.skin;
   ImpactSim<S, Integrator, Body> sim(std::move(ps), LinearContact<S>(cp),
-                                     ParallelBond<S, MohrCoulomb<S>>(bp, MohrCoulomb<S>(mc)));
+                                     ParallelBond<S, MohrCoulomb<S>>(bp, MohrCoulomb<S>(mc)), {},
+                                     {}, {}, {}, so);
   sim.bond_touching();
   sim.add_structure(geom::Plane<S>{Vec3<S>(0, 0, 0), Vec3<S>(1, 0, 0)}, LinearContact<S>(cp),
                     "plate");

@@ -61,10 +61,8 @@ struct ParallelBond {
     const S L = d.norm();
     const S ri = ps.radius[i], rj = ps.radius[j];
     st.L0[k] = L;
-    st.rbar[k] = bond_radius(ri, rj);
     const S kn = kn_bar(ri, rj);
-    st.knbar[k] = kn;
-    st.ksbar[k] = kn / static_cast<S>(p.stiffness_ratio);
+    st.set_section(k, bond_radius(ri, rj), kn, kn / static_cast<S>(p.stiffness_ratio));
     st.fn[k] = 0;
     st.mt[k] = 0;
     st.fs.col(k).setZero();
@@ -132,11 +130,16 @@ struct ParallelBond {
     S* const MB = st.mb.data();
     S* const NP = st.n_prev.data();
     const S* const L0 = st.L0.data();
+    // the section: per bond, or one for all (a monodisperse packing: three streams less)
+    const bool own = st.per_bond_section();
     const S* const RB = st.rbar.data();
     const S* const KN = st.knbar.data();
     const S* const KS = st.ksbar.data();
+    const S r_all = st.shared[0], kn_all = st.shared[1], ks_all = st.shared[2];
     std::fill(pend + k0, pend + k1, std::uint8_t{0});
     BondBatch<S, batch> B;
+    if (!own)  // the kernel only reads them
+      for (int j = 0; j < batch; ++j) B.rbar[j] = r_all, B.knbar[j] = kn_all, B.ksbar[j] = ks_all;
     index_t idx[batch];
     index_t broken = 0;
     for (index_t k = k0; k < k1;) {
@@ -160,11 +163,17 @@ struct ParallelBond {
       const bool run = nb == k - kb;
       if (run) {
         const auto o = static_cast<std::size_t>(kb), o3 = 3 * o;
+        if (own) {
+          ICEDEM_SIMD
+          for (int j = 0; j < nb; ++j) {
+            const auto ju = static_cast<std::size_t>(j);
+            B.rbar[j] = RB[o + ju], B.knbar[j] = KN[o + ju], B.ksbar[j] = KS[o + ju];
+          }
+        }
         ICEDEM_SIMD
         for (int j = 0; j < nb; ++j) {
           const auto ju = static_cast<std::size_t>(j), j3 = 3 * ju;
-          B.L0[j] = L0[o + ju], B.rbar[j] = RB[o + ju], B.knbar[j] = KN[o + ju];
-          B.ksbar[j] = KS[o + ju], B.mt[j] = MT[o + ju];
+          B.L0[j] = L0[o + ju], B.mt[j] = MT[o + ju];
           B.fsx[j] = FS[o3 + j3], B.fsy[j] = FS[o3 + j3 + 1], B.fsz[j] = FS[o3 + j3 + 2];
           B.mbx[j] = MB[o3 + j3], B.mby[j] = MB[o3 + j3 + 1], B.mbz[j] = MB[o3 + j3 + 2];
           B.nx[j] = NP[o3 + j3], B.ny[j] = NP[o3 + j3 + 1], B.nz[j] = NP[o3 + j3 + 2];
@@ -172,8 +181,8 @@ struct ParallelBond {
       } else {
         for (int j = 0; j < nb; ++j) {
           const auto ku = static_cast<std::size_t>(idx[j]), k3 = 3 * ku;
-          B.L0[j] = L0[ku], B.rbar[j] = RB[ku], B.knbar[j] = KN[ku], B.ksbar[j] = KS[ku];
-          B.mt[j] = MT[ku];
+          B.L0[j] = L0[ku], B.mt[j] = MT[ku];
+          if (own) B.rbar[j] = RB[ku], B.knbar[j] = KN[ku], B.ksbar[j] = KS[ku];
           B.fsx[j] = FS[k3], B.fsy[j] = FS[k3 + 1], B.fsz[j] = FS[k3 + 2];
           B.mbx[j] = MB[k3], B.mby[j] = MB[k3 + 1], B.mbz[j] = MB[k3 + 2];
           B.nx[j] = NP[k3], B.ny[j] = NP[k3 + 1], B.nz[j] = NP[k3 + 2];
@@ -231,7 +240,7 @@ struct ParallelBond {
 
   /// The failing mode, its dominant term and ratio, and the strain energy of bond k now.
   [[nodiscard]] BondBreak on_break(const store_type& st, const ParticleStore<S>&, index_t k) const {
-    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
+    const BondSection<S> sec = BondSection<S>::of(st.rbar_of(k));
     const auto s =
         bond_stress(sec, st.loads(k), static_cast<S>(p.moment_factor), p.tensile_uses_abs_normal);
     const bool scaled = st.scale_n.size() == st.size();
@@ -268,13 +277,13 @@ struct ParallelBond {
     st.mb.col(k).setZero();
   }
   [[nodiscard]] double energy(const store_type& st, index_t k) const {
-    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
-    return static_cast<double>(bond_energy(sec, st.knbar[k], st.ksbar[k], st.loads(k)));
+    const BondSection<S> sec = BondSection<S>::of(st.rbar_of(k));
+    return static_cast<double>(bond_energy(sec, st.knbar_of(k), st.ksbar_of(k), st.loads(k)));
   }
   /// k_n A, k_s A, k_s J, k_n I of bond k.
   [[nodiscard]] LinkStiffness stiffness(const store_type& st, index_t k) const {
-    const BondSection<S> sec = BondSection<S>::of(st.rbar[k]);
-    const double kn = static_cast<double>(st.knbar[k]), ks = static_cast<double>(st.ksbar[k]);
+    const BondSection<S> sec = BondSection<S>::of(st.rbar_of(k));
+    const double kn = static_cast<double>(st.knbar_of(k)), ks = static_cast<double>(st.ksbar_of(k));
     return {kn * static_cast<double>(sec.area), ks * static_cast<double>(sec.area),
             ks * static_cast<double>(sec.polar), kn * static_cast<double>(sec.inertia)};
   }

@@ -37,7 +37,10 @@ inline constexpr char magic[8] = {'I', 'C', 'E', 'D', 'E', 'M', 'C', 'K'};
 /// 2: sections filled from the stores' field lists (core/fields.hpp), the configuration in META.
 /// 4: the energy ledger's running sums gain carried_in (particles added and removed). Files of
 /// version 3 are still read (their carried_in is 0).
-inline constexpr std::uint32_t format_version = 4;
+/// 5: the neighbour list leaves out the pairs an intact bond joins, so a broken pair may have no
+/// entry: its history follows the entries' histories, and its entry names that column. Files of
+/// versions 3 and 4 are read as they are (every broken pair has an entry there).
+inline constexpr std::uint32_t format_version = 5;
 inline constexpr std::uint32_t oldest_format_version = 3;
 inline constexpr std::uint32_t endian_marker = 0x01020304u;
 inline constexpr std::size_t header_bytes = 32;

@@ -28,6 +28,7 @@
 #include "../io/field_io.hpp"
 #include "../particles/particle_store.hpp"
 #include "detail/checkpoint_checks.hpp"
+#include "detail/contact_stage.hpp"
 
 namespace icedem::detail {
 
@@ -68,6 +69,8 @@ struct CheckpointIO {
     w.begin("BOND");
     w.value(static_cast<std::uint64_t>(s.bonds_.store.size()));
     io::ckpt::write_fields(w, s.bonds_.store);
+    if constexpr (requires { s.bonds_.store.shared; })  // version 5: a section shared by all
+      w.array(s.bonds_.store.shared.data(), s.bonds_.store.shared.size());
     w.end();
 
     w.begin("NBRS");
@@ -75,10 +78,17 @@ struct CheckpointIO {
     w.array(s.x_build_.data(), static_cast<std::size_t>(s.x_build_.size()));
     w.array(c.nl.offset);
     w.array(c.nl.nbr);
-    w.array(c.hist.data(), static_cast<std::size_t>(c.hist.size()));
-    w.array(c.act_e);
+    // the entries' histories, then those of the broken pairs that have their own (version 5):
+    // such a pair's entry is written as the column after the entries that holds it
+    std::vector<S> hs(c.hist.data(), c.hist.data() + c.hist.size());
     std::vector<index_t> bp;
-    for (const auto& b : c.broken) bp.insert(bp.end(), {b.i, b.j, b.entry});
+    auto own = static_cast<index_t>(c.nl.nbr.size());
+    for (const auto& b : c.broken) {
+      bp.insert(bp.end(), {b.i, b.j, b.entry >= 0 ? b.entry : own++});
+      if (b.entry < 0) hs.insert(hs.end(), b.h.data(), b.h.data() + 3);
+    }
+    w.array(hs);
+    w.array(c.act_e);
     w.array(bp);
     w.end();
 
@@ -162,8 +172,7 @@ struct CheckpointIO {
     c.act_e = std::move(nbrs.act_e);
     c.act_u = std::move(nbrs.act_u);
     c.act_v = std::move(nbrs.act_v);
-    c.broken.clear();
-    for (const auto& b : nbrs.broken) c.broken.push_back({b[0], b[1], b[2]});
+    c.broken = std::move(nbrs.broken);
     for (std::size_t k = 0; k < s.structures_.list.size(); ++k) {
       auto& st = s.structures_.list[k];
       auto& z = sst[k];
@@ -195,7 +204,7 @@ struct CheckpointIO {
     NeighborList nl;
     Mat3X<S> hist;
     std::vector<index_t> row, act_e, act_u, act_v;
-    std::vector<std::array<index_t, 3>> broken;
+    std::vector<typename detail::ContactStage<S>::BrokenPair> broken;
   };
 
   template <class Sim>
@@ -278,6 +287,9 @@ struct CheckpointIO {
       bsec.fail("bond count", "at most " + std::to_string(max_index), std::to_string(mm));
     if constexpr (Sim::bonded) {
       io::ckpt::read_fields(bsec, nb, static_cast<std::size_t>(mm));
+      if constexpr (requires { nb.shared; })  // versions 3 and 4: every bond has its own
+        if (rd.version() >= 5)
+          bsec.exact("bond shared section", nb.shared.data(), nb.shared.size());
       check_bond_list(bsec, n, nb);
       if constexpr (requires { nb.inconsistency(); })
         if (const char* why = nb.inconsistency()) bsec.fail("bond store", "consistent fields", why);
@@ -306,10 +318,12 @@ struct CheckpointIO {
     r.nl.nbr = ns.vector<index_t>("neighbours", any);
     {
       const std::size_t c = ns.count("contact histories", sizeof(S), any);
-      if (c != 3 * r.nl.nbr.size())
-        ns.fail("contact histories", std::to_string(3 * r.nl.nbr.size()) + " scalars",
+      if (c < 3 * r.nl.nbr.size() || c % 3 != 0)
+        ns.fail("contact histories",
+                "3 scalars per neighbour entry and broken pair, at least " +
+                    std::to_string(3 * r.nl.nbr.size()),
                 std::to_string(c));
-      r.hist.resize(3, static_cast<Eigen::Index>(r.nl.nbr.size()));
+      r.hist.resize(3, static_cast<Eigen::Index>(c / 3));
       ns.array("contact histories", r.hist.data(), c);
       if (r.hist.size() > 0 && !r.hist.allFinite())
         ns.fail("contact histories", "finite values", "a NaN or Inf");
@@ -338,16 +352,34 @@ struct CheckpointIO {
     check_degree(ns, n, r.act_u, r.act_v, "contacts");
     if (bp.size() % 3 != 0)
       ns.fail("broken pairs", "triples", std::to_string(bp.size()) + " indices");
+    // a broken pair is an entry of the list, or (version 5) the next history column after them
+    const auto entries = static_cast<index_t>(r.nl.nbr.size());
+    index_t own = entries;
     for (std::size_t k = 0; k < bp.size(); k += 3) {
-      const index_t e = bp[k + 2];
-      if (e < 0 || static_cast<std::size_t>(e) >= r.nl.nbr.size() ||
-          r.row[static_cast<std::size_t>(e)] != bp[k] ||
-          r.nl.nbr[static_cast<std::size_t>(e)] != bp[k + 1])
-        ns.fail("broken pair " + std::to_string(k / 3), "an entry of the neighbour list",
-                "(" + std::to_string(bp[k]) + ", " + std::to_string(bp[k + 1]) + ") at entry " +
-                    std::to_string(e));
-      r.broken.push_back({bp[k], bp[k + 1], e});
+      const index_t e = bp[k + 2], i = bp[k], j = bp[k + 1];
+      auto at = [&] {
+        std::ostringstream m;
+        m << "(" << i << ", " << j << ") at entry " << e;
+        return m.str();
+      };
+      if (e >= entries) {
+        if (e != own || e >= r.hist.cols() || i < 0 || j <= i || static_cast<std::size_t>(j) >= n)
+          ns.fail("broken pair " + std::to_string(k / 3),
+                  "particles i < j below " + std::to_string(n) + " and history column " +
+                      std::to_string(own),
+                  at());
+        r.broken.push_back({i, j, -1, r.hist.col(own++)});
+        continue;
+      }
+      if (e < 0 || r.row[static_cast<std::size_t>(e)] != i ||
+          r.nl.nbr[static_cast<std::size_t>(e)] != j)
+        ns.fail("broken pair " + std::to_string(k / 3), "an entry of the neighbour list", at());
+      r.broken.push_back({i, j, e});
     }
+    if (own != r.hist.cols())
+      ns.fail("contact histories", std::to_string(3 * own) + " scalars",
+              std::to_string(3 * r.hist.cols()));
+    r.hist.conservativeResize(3, entries);
     return r;
   }
 

@@ -117,6 +117,8 @@ class Simulation {
   [[nodiscard]] double time() const noexcept { return time_; }
   [[nodiscard]] std::int64_t steps() const noexcept { return step_; }
   [[nodiscard]] std::int64_t rebuilds() const noexcept { return rebuilds_; }
+  /// The neighbour list of the last rebuild: the pairs in reach (centre distance below r_i + r_j
+  /// + skin) that no intact bond joins (all of them when contacts act beside bonds).
   [[nodiscard]] const NeighborList& neighbors() const noexcept { return contacts_.nl; }
   [[nodiscard]] index_t active_contacts() const noexcept { return contacts_.active; }
   [[nodiscard]] std::vector<structure_type>& structures() noexcept { return structures_.list; }
@@ -340,7 +342,6 @@ class Simulation {
     ++rebuilds_;
     need_rebuild_ = false;
     x_build_ = p_.x;
-    contacts_.broken.clear();
     if constexpr (contacts_on)
       contacts_.rebuild(bp_, p_, skin_, [&](index_t i, index_t j) { return skip_bonded(i, j); });
     structures_.rebuild(p_, skin_);

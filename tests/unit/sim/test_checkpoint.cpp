@@ -243,7 +243,9 @@ TEST_CASE("checkpoint: bad files give a FormatError that says what is wrong",
     v[8] = static_cast<char>(io::ckpt::oldest_format_version - 1);
     const std::uint64_t s2 = io::ckpt::fnv1a(v.data(), 24);
     std::memcpy(v.data() + 24, &s2, 8);
-    CHECK_THAT(load_error(other, v), Contains("format version: expected 3 to 4, found 2"));
+    CHECK_THAT(load_error(other, v),
+               Contains("format version: expected 3 to " +
+                        std::to_string(io::ckpt::format_version) + ", found 2"));
   }
   {
     std::string v = good;
@@ -301,9 +303,24 @@ TEST_CASE("checkpoint: a version-3 file (no carried_in in the ledger) still rest
   auto sim = scenes::impact_block<double>();
   const double dt = impact_dt<double, VelocityVerlet>();
   sim.run(250, dt);
-  // version 4 with carried_in = 0 rewritten as version 3 wrote it: the META section ends with
-  // the ledger's eight running sums (a u64 count, then the doubles), the header says 3
+  // every bond its own section, as versions 3 and 4 stored it (the same values: the same run)
+  auto& bs = sim.bonds();
+  REQUIRE(!bs.per_bond_section());
+  bs.rbar.setConstant(bs.size(), bs.shared[0]);
+  bs.knbar.setConstant(bs.size(), bs.shared[1]);
+  bs.ksbar.setConstant(bs.size(), bs.shared[2]);
+  // the file rewritten as version 3 wrote it: the BOND section without the shared section
+  // (a u64 count, then 3 doubles, at its end), the META section ending with the ledger's eight
+  // running sums (a u64 count, then the doubles), the header saying 3
   Layout l(sim.checkpoint_bytes());
+  REQUIRE(l.secs[2].head == "BOND");
+  {
+    auto& bond = l.secs[2].payload;
+    std::uint64_t c = 0;
+    std::memcpy(&c, bond.data() + bond.size() - 8 - 3 * 8, 8);
+    REQUIRE(c == 3);
+    bond.resize(bond.size() - 8 - 3 * 8);
+  }
   REQUIRE(l.secs[0].head == "META");
   auto& meta = l.secs[0].payload;
   const std::size_t at = meta.size() - 8 - 9 * 8;

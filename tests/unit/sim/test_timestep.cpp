@@ -46,9 +46,9 @@ double exact_omega2(const BondSim& sim) {
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(6 * n, 6 * n);
   for (int k = 0; k < b.size(); ++k) {
     const int i = b.a[static_cast<std::size_t>(k)], j = b.b[static_cast<std::size_t>(k)];
-    const BondSection<double> sec = BondSection<double>::of(b.rbar[k]);
-    LinkStiffness l{b.knbar[k] * sec.area, b.ksbar[k] * sec.area, b.ksbar[k] * sec.polar,
-                    b.knbar[k] * sec.inertia};
+    const BondSection<double> sec = BondSection<double>::of(b.rbar_of(k));
+    LinkStiffness l{b.knbar_of(k) * sec.area, b.ksbar_of(k) * sec.area, b.ksbar_of(k) * sec.polar,
+                    b.knbar_of(k) * sec.inertia};
     const Vec3<double> d = p.x.col(j) - p.x.col(i);
     const double L = d.norm();
     const Vec3<double> nn = d / L;

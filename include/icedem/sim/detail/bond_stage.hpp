@@ -133,8 +133,9 @@ class BondStage {
               "packing jitter or raise max_bond_overlap";
         throw InputError(os.str());
       }
-      model.init(store, p, static_cast<index_t>(k));
     }
+    // all checked before any is set: a refusal leaves no trace in the model's state
+    for (std::size_t k = old; k < m; ++k) model.init(store, p, static_cast<index_t>(k));
     return true;
   }
 

@@ -145,6 +145,9 @@ inline void check_neighbor_list(io::ckpt::Section& ns, std::size_t n, const Neig
     const index_t b0 = nl.offset[i], b1 = nl.offset[i + 1];
     if (b1 < b0 || b0 < 0)
       ns.fail("neighbour offsets", "non-decreasing", "a decrease at row " + std::to_string(i));
+    if (static_cast<std::size_t>(b1) > nl.nbr.size())
+      ns.fail("neighbour offsets", "at most " + std::to_string(nl.nbr.size()),
+              std::to_string(b1) + " at row " + std::to_string(i));
     for (index_t e = b0; e < b1; ++e) {
       const index_t j = nl.nbr[static_cast<std::size_t>(e)];
       const index_t lo = e > b0 ? nl.nbr[static_cast<std::size_t>(e) - 1] : static_cast<index_t>(i);

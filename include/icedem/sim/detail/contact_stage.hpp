@@ -22,11 +22,16 @@ namespace icedem::detail {
 template <class S>
 class ContactStage {
  public:
-  /// A pair whose bond broke since the last rebuild: its entry in the neighbour list.
+  /// A pair whose bond broke since the last rebuild, with its neighbour entry where the list
+  /// has the pair (contacts acting beside bonds), else -1 and a tangential history of its own.
   struct BrokenPair {
     index_t i, j, entry;
+    Vec3<S> h = Vec3<S>::Zero();
+    [[nodiscard]] S* history(Mat3X<S>& hist) {
+      return entry >= 0 ? hist.col(static_cast<Eigen::Index>(entry)).data() : h.data();
+    }
   };
-  NeighborList nl;                           ///< half list of the last rebuild
+  NeighborList nl;                           ///< pairs in reach that a contact may act on
   Mat3X<S> hist;                             ///< tangential spring per neighbour entry
   std::vector<index_t> row;                  ///< the lower index of each entry
   std::vector<index_t> act_u, act_v, act_e;  ///< active pairs (not bonded) and their entries
@@ -35,52 +40,55 @@ class ContactStage {
   index_t active = 0;  ///< pairs in contact, last step
   double elastic = 0;  ///< elastic energy of the contacts, last step [J]
 
-  /// New neighbour list from the broadphase; histories carried over by (i, j); the active pairs
-  /// are those that skip(i, j) does not exclude (an intact bond joins them).
+  /// New neighbour list from the broadphase, without the pairs skip(i, j) excludes (an intact
+  /// bond joins them: a bonded sheet's list and histories shrink to its free pairs); histories
+  /// carried over by (i, j), from the old entries and from the broken pairs' columns.
   template <class Broadphase, class Skip>
   void rebuild(Broadphase& bp, const ParticleStore<S>& p, S skin, Skip&& skip) {
-    broken.clear();
-    // keep the old histories keyed by (i, j) to carry them over
-    NeighborList old_nl = std::move(nl);
-    Mat3X<S> old_hist = std::move(hist);
-    nl = NeighborList{};
-    bp.build(p.x, p.radius, skin, nl);
-    const std::size_t e = nl.nbr.size();
-    hist.setZero(3, static_cast<Eigen::Index>(e));
-    row.resize(e);
     const index_t n = p.size();
+    NeighborList fresh;
+    bp.build(p.x, p.radius, skin, fresh);
+    drop_excluded(fresh, n, skip);
+    const std::size_t e = fresh.nbr.size();
+    Mat3X<S> h = Mat3X<S>::Zero(3, static_cast<Eigen::Index>(e));
+    row.resize(e);
     ICEDEM_OMP_FOR(n)
     for (index_t i = 0; i < n; ++i) {
-      const auto b0 = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i)]);
-      const auto b1 = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i) + 1]);
+      const auto b0 = static_cast<std::size_t>(fresh.offset[static_cast<std::size_t>(i)]);
+      const auto b1 = static_cast<std::size_t>(fresh.offset[static_cast<std::size_t>(i) + 1]);
       for (std::size_t q = b0; q < b1; ++q) row[q] = i;
-      if (static_cast<std::size_t>(i) + 1 >= old_nl.offset.size()) continue;
+      if (static_cast<std::size_t>(i) + 1 >= nl.offset.size()) continue;
       // merge the sorted old and new rows
-      auto o = static_cast<std::size_t>(old_nl.offset[static_cast<std::size_t>(i)]);
-      const auto o1 = static_cast<std::size_t>(old_nl.offset[static_cast<std::size_t>(i) + 1]);
+      auto o = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i)]);
+      const auto o1 = static_cast<std::size_t>(nl.offset[static_cast<std::size_t>(i) + 1]);
       for (std::size_t q = b0; q < b1 && o < o1; ++q) {
-        while (o < o1 && old_nl.nbr[o] < nl.nbr[q]) ++o;
-        if (o < o1 && old_nl.nbr[o] == nl.nbr[q])
-          hist.col(static_cast<Eigen::Index>(q)) = old_hist.col(static_cast<Eigen::Index>(o));
+        while (o < o1 && nl.nbr[o] < fresh.nbr[q]) ++o;
+        if (o < o1 && nl.nbr[o] == fresh.nbr[q])
+          h.col(static_cast<Eigen::Index>(q)) = hist.col(static_cast<Eigen::Index>(o));
       }
     }
+    for (auto& b : broken)
+      if (const index_t q = find(fresh, b.i, b.j); q >= 0)
+        h.col(static_cast<Eigen::Index>(q)) = Eigen::Map<const Vec3<S>>(b.history(hist));
+    broken.clear();
+    nl = std::move(fresh);
+    hist = std::move(h);
     act_u.clear();
     act_v.clear();
     act_e.clear();
     for (std::size_t q = 0; q < e; ++q) {
-      const index_t i = row[q], j = nl.nbr[q];
-      if (skip(i, j)) continue;
-      act_u.push_back(i);
-      act_v.push_back(j);
+      act_u.push_back(row[q]);
+      act_v.push_back(nl.nbr[q]);
       act_e.push_back(static_cast<index_t>(q));
     }
     // the previous list and the colouring masks are scratch of the rebuild: they go out of
-    // scope here (about 120 bytes per particle between rebuilds; docs/performance.md)
+    // scope here (docs/performance.md)
     recolor(n);
   }
   /// Particles were removed: map[i] is particle i's new index, or -1; n_new particles remain.
-  /// The neighbour list keeps the pairs of remaining particles with their histories (the next
-  /// rebuild carries them over); the active lists wait for that rebuild.
+  /// The neighbour list keeps the pairs of remaining particles with their histories, and the
+  /// broken pairs of remaining particles theirs (the next rebuild carries them over); the
+  /// active lists wait for that rebuild.
   void remap(const std::vector<index_t>& map, index_t n_new) {
     NeighborList out;
     out.offset.assign(static_cast<std::size_t>(n_new) + 1, 0);
@@ -103,9 +111,17 @@ class ContactStage {
     Mat3X<S> h(3, static_cast<Eigen::Index>(cols.size()));
     for (std::size_t q = 0; q < cols.size(); ++q)
       h.col(static_cast<Eigen::Index>(q)) = hist.col(cols[q]);
+    std::vector<BrokenPair> kept;
+    for (auto& b : broken) {
+      const index_t ni = map[static_cast<std::size_t>(b.i)],
+                    nj = map[static_cast<std::size_t>(b.j)];
+      if (ni < 0 || nj < 0) continue;
+      const index_t q = find(out, ni, nj);
+      kept.push_back({ni, nj, q, Eigen::Map<const Vec3<S>>(b.history(hist))});
+    }
     nl = std::move(out);
     hist = std::move(h);
-    broken.clear();
+    broken = std::move(kept);
     act_u.clear(), act_v.clear(), act_e.clear(), row.clear();
     color_offset.assign(1, 0);
     order.clear();
@@ -116,16 +132,11 @@ class ContactStage {
     std::vector<std::uint8_t> colors;
     color_pairs(n, act_u, act_v, color_offset, order, mask, colors);
   }
-  /// The pair (a, b) lost its bond: a contact candidate at once, without a rebuild, when its
-  /// entry is in the neighbour list (it was bonded, hence near); if it is not, it is out of
-  /// reach and the next regular rebuild finds it.
-  void broke(index_t a, index_t b) {
-    if (static_cast<std::size_t>(a) + 1 >= nl.offset.size()) return;
-    const auto r0 = nl.nbr.begin() + nl.offset[static_cast<std::size_t>(a)];
-    const auto r1 = nl.nbr.begin() + nl.offset[static_cast<std::size_t>(a) + 1];
-    const auto it = std::lower_bound(r0, r1, b);
-    if (it != r1 && *it == b) broken.push_back({a, b, static_cast<index_t>(it - nl.nbr.begin())});
-  }
+  /// The pair (a, b) lost its bond: a contact candidate at once, without a rebuild (its
+  /// neighbour entry where the list has the pair, as when contacts act beside bonds; else a
+  /// history of its own, from zero). A pair out of reach costs a distance check until the next
+  /// rebuild.
+  void broke(index_t a, index_t b) { broken.push_back({a, b, find(nl, a, b)}); }
 
   /// Every active contact's loads, colour by colour, then the broken pairs in break order.
   /// Bonded(i, j) says whether an intact bond joins i and j (with compress_only: such a pair
@@ -143,8 +154,9 @@ class ContactStage {
           [&](std::int64_t q, StageSums& acc) ICEDEM_LAMBDA_INLINE {
             const auto a = static_cast<std::size_t>(order[static_cast<std::size_t>(q)]);
             Sums sum;
-            entry<Energy>(law, p, vpred, act_u[a], act_v[a], static_cast<Eigen::Index>(act_e[a]),
-                          dt, pred, compress_only, bonded, sum);
+            entry<Energy>(law, p, vpred, act_u[a], act_v[a],
+                          hist.col(static_cast<Eigen::Index>(act_e[a])).data(), dt, pred,
+                          compress_only, bonded, sum);
             acc.el += sum.el, acc.dv += sum.dv, acc.df += sum.df, acc.count += sum.active;
           });
     }
@@ -153,9 +165,9 @@ class ContactStage {
     // pairs whose bond broke since the last rebuild, serially in break order (deterministic);
     // the next rebuild puts them into the coloured lists with their history
     Sums extra;
-    for (const auto& [i, j, e] : broken)
-      entry<Energy>(law, p, vpred, i, j, static_cast<Eigen::Index>(e), dt, pred, compress_only,
-                    bonded, extra);
+    for (auto& b : broken)
+      entry<Energy>(law, p, vpred, b.i, b.j, b.history(hist), dt, pred, compress_only, bonded,
+                    extra);
     el += extra.el, dv += extra.dv, df += extra.df, act += extra.active;
     active = act;
     if constexpr (Energy) {
@@ -166,6 +178,34 @@ class ContactStage {
   }
 
  private:
+  /// The entry of pair (a < b) in list l, or -1.
+  static index_t find(const NeighborList& l, index_t a, index_t b) {
+    if (static_cast<std::size_t>(a) + 1 >= l.offset.size()) return -1;
+    const auto r0 = l.nbr.begin() + l.offset[static_cast<std::size_t>(a)];
+    const auto r1 = l.nbr.begin() + l.offset[static_cast<std::size_t>(a) + 1];
+    const auto it = std::lower_bound(r0, r1, b);
+    return it != r1 && *it == b ? static_cast<index_t>(it - l.nbr.begin()) : index_t{-1};
+  }
+  /// Removes the entries skip(i, j) excludes from l, in place, keeping the rows sorted; the
+  /// flags on the team, the compaction in one pass.
+  template <class Skip>
+  static void drop_excluded(NeighborList& l, index_t n, Skip&& skip) {
+    std::vector<std::uint8_t> keep(l.nbr.size());
+    ICEDEM_OMP_FOR(n)
+    for (index_t i = 0; i < n; ++i)
+      for (index_t q = l.offset[static_cast<std::size_t>(i)];
+           q < l.offset[static_cast<std::size_t>(i) + 1]; ++q)
+        keep[static_cast<std::size_t>(q)] = !skip(i, l.nbr[static_cast<std::size_t>(q)]);
+    std::size_t w = 0, q = 0;
+    for (index_t i = 0; i < n; ++i) {
+      const auto end = static_cast<std::size_t>(l.offset[static_cast<std::size_t>(i) + 1]);
+      for (; q < end; ++q)
+        if (keep[q]) l.nbr[w++] = l.nbr[q];
+      l.offset[static_cast<std::size_t>(i) + 1] = static_cast<index_t>(w);
+    }
+    l.nbr.resize(w);
+    l.nbr.shrink_to_fit();
+  }
   struct Sums {
     double el = 0, dv = 0, df = 0;
     index_t active = 0;
@@ -173,14 +213,15 @@ class ContactStage {
   /// One contact (neighbour entry e between i < j); scatters its loads.
   template <bool Energy, class Law, class Bonded>
   ICEDEM_INLINE void entry(const Law& law, ParticleStore<S>& p, const Mat3X<S>& vpred, index_t i,
-                           index_t j, Eigen::Index e, S dt, bool pred, bool compress_only,
+                           index_t j, S* const hp, S dt, bool pred, bool compress_only,
                            Bonded&& bonded, Sums& sum) {
     const Vec3<S> d = p.x.col(j) - p.x.col(i);
     const S rsum = p.radius[i] + p.radius[j];
     const S d2 = dot3(d, d);
     if (d2 >= rsum * rsum) {
-      if constexpr (Energy) sum.df += static_cast<double>(law.separation_energy(hist.col(e)));
-      hist.col(e).setZero();
+      Eigen::Map<Vec3<S>> hm(hp);
+      if constexpr (Energy) sum.df += static_cast<double>(law.separation_energy(Vec3<S>(hm)));
+      hm.setZero();
       return;
     }
     const S L = std::sqrt(d2);
@@ -196,13 +237,14 @@ class ContactStage {
     const S im = p.inv_mass[i] + p.inv_mass[j];
     const S meff = im > S(0) ? S(1) / im : p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     const S reff = p.radius[i] * p.radius[j] / rsum;
-    Vec3<S> h = hist.col(e);
+    Vec3<S> h = Eigen::Map<const Vec3<S>>(hp);
     ContactForce<S> cf = law(delta, -vn_end, n, vt, meff, reff, dt, h);
     if (compress_only && bonded(i, j)) {  // beside a bond: normal compression only
       cf.ft.setZero();
       h.setZero();
     }
-    hist.col(e) = h;
+    Eigen::Map<Vec3<S>> hout(hp);
+    hout = h;
     const Vec3<S> fj = cf.fn * n + cf.ft;
     p.f.col(i) -= fj;
     p.f.col(j) += fj;
