@@ -318,6 +318,12 @@ inline IceScene read_ice_scene(Options& o) {
                      ": the ice would leave while on the cone (at least its contact radius + 2 "
                      "d = " +
                      Json::num(s.r_contact() + 2 * s.d) + " m)");
+  if (s.inflow && 0.5 * s.sheet_width_or_default() <= s.r_contact())
+    throw UsageError(
+        "--sheet-width = " + o.str("sheet-width") +
+        ": with --inflow the sheet must be wider than the cone's contact diameter " +
+        Json::num(2 * s.r_contact()) +
+        " m (ice leaves its lane at half its width plus 2 d, never while on the cone)");
   s.out = prepare_out(o);  // the last check: a refused run creates nothing
   return s;
 }
