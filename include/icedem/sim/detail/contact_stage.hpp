@@ -8,6 +8,7 @@
 // particle), the broken pairs serially in break order.
 #include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include "../../bond/coloring.hpp"
@@ -73,14 +74,12 @@ class ContactStage {
     broken.clear();
     nl = std::move(fresh);
     hist = std::move(h);
-    act_u.clear();
-    act_v.clear();
-    act_e.clear();
-    for (std::size_t q = 0; q < e; ++q) {
-      act_u.push_back(row[q]);
-      act_v.push_back(nl.nbr[q]);
-      act_e.push_back(static_cast<index_t>(q));
-    }
+    // every entry is active now (the excluded pairs are gone); a list restored from a version 3
+    // or 4 checkpoint may still have inactive ones until this rebuild
+    act_u = row;
+    act_v = nl.nbr;
+    act_e.resize(e);
+    std::iota(act_e.begin(), act_e.end(), index_t{0});
     // the previous list and the colouring masks are scratch of the rebuild: they go out of
     // scope here (docs/performance.md)
     recolor(n);
