@@ -11,7 +11,12 @@ Runs the two example programs (uniaxial_compression, three_point_bending) and
   inverse  finds sigma_b^n and sigma_b^s (and E_b with --target-modulus) that give the target
            flexural and compressive strengths (and compression modulus) at --particle-diameter,
            by secant (Broyden) iterations on the 2x2 (3x3) system, writes --out/params.json and
-           verifies it by running both examples with --params params.json.
+           verifies it by running both examples with --params params.json. --packing (both
+           specimens on the sheet's lattice), --compression-width-over-d, --bending-width,
+           --strength-cov with --seeds (strengths as means over seeds), --start-from.
+  lattice  the specimens' lattice and orientation: compression blocks of hcp along each axis
+           and fcc, bending beams of sc, hcp and fcc at several widths (lattice.csv).
+  blocksize  a calibration's sigma_c on blocks K d wide (blocksize.csv): its size limit.
 
 Usage:
   /usr/bin/python3 examples/calibrate/calibrate.py --bin /tmp/fcal/bin --out docs/calibration sweep
@@ -292,6 +297,84 @@ def plot_factor(outdir, parameter, rows, xlabel, xscale=1.0, logx=False, extra_m
 # sweep
 
 
+def cmd_lattice(a, runner):
+    """The specimens' lattice and orientation (docs/calibration.md section 7), at d = 0.1 m:
+    compression blocks 12 d wide (1.2 x 1.2 x 2.4 m) of hcp loaded along each lattice axis and
+    of fcc along two cube axes; three-point bending beams 0.2 m deep (the cone sheets' ice) of
+    sc, hcp and fcc at several widths. Writes lattice.csv."""
+    os.makedirs(a.out, exist_ok=True)
+    d = 0.1
+    block = {"width": 1.2, "depth": 1.2, "height": 2.4}
+    weak = {"bond-tensile-strength": 3e5, "bond-shear-strength": 3e5, "strength-cov": 0.1}
+    cases = []
+    for seed in range(1, a.seeds + 1):
+        for lat, axis, extra in (("hcp", "x", {}), ("hcp", "y", {}), ("hcp", "z", {}),
+                                 ("hcp", "x", {"friction": 0.0}), ("fcc", "z", {}),
+                                 ("fcc", "x", {})):
+            o = dict(base_opts(), **block, **weak, **extra)
+            o.update({"particle-diameter": d, "packing": lat, "loading-axis": axis, "seed": seed})
+            cases.append(("compression", lat, axis, 1.2, o))
+        for lat, widths, strengths in (
+                ("sc", (0.25, 1.5), [{}]),
+                ("hcp", (0.35, 0.5, 0.75, 1.0, 1.5, 3.0, 4.5), [{"strength-cov": 0.0}, {"strength-cov": 0.1}]),
+                ("fcc", (0.5, 1.5, 3.0), [dict(weak)])):
+            for w in widths:
+                for st in strengths:
+                    if lat != "hcp" and seed > 1 and not st.get("strength-cov"):
+                        continue
+                    o = dict(base_opts(), **st)
+                    o.update({"particle-diameter": d, "packing": lat, "depth": 0.2, "width": w,
+                              "seed": seed})
+                    cases.append(("bending", lat, "x", w, o))
+    rows = []
+    for test, lat, axis, w, o in cases:
+        r = runner.run(test, o)
+        rows.append({
+            "test": test, "packing": lat, "loading_axis": axis if test == "compression" else "",
+            "width_m": w, "seed": o["seed"], "friction": o["friction"],
+            "bond_tensile_strength": o["bond-tensile-strength"],
+            "bond_shear_strength": o["bond-shear-strength"], "strength_cov": o.get("strength-cov", 0),
+            "sigma_c": r.get("compressive_strength_pa", ""), "sigma_f": r.get("flexural_strength_pa", ""),
+            "modulus": r.get("youngs_modulus_pa", r.get("effective_modulus_pa", "")),
+            "bonds_broken": r["bonds_broken"], "bonds_broken_at_peak": r.get("bonds_broken_at_peak", ""),
+            "stop_reason": r.get("stop_reason", ""), "particles": r["particles"], "wall_s": r["wall_s"]})
+    write_csv(os.path.join(a.out, "lattice.csv"), list(rows[0].keys()), rows)
+    print("wrote %s (%d runs)" % (os.path.join(a.out, "lattice.csv"), len(rows)))
+    return 0
+
+
+def cmd_blocksize(a, runner):
+    """sigma_c of a calibration (--params) on compression blocks K d wide and deep, 2 K d tall,
+    for each K of --sizes: how far the calibration's block is from its size limit. Means over
+    --seeds seeds when the file has strength scatter. Writes blocksize.csv in --out."""
+    os.makedirs(a.out, exist_ok=True)
+    with open(a.params) as f:
+        p = json.load(f)
+    d = float(p["particle-diameter"])
+    nseeds = a.seeds if float(p.get("strength-cov", 0)) > 0 else 1
+    rows = []
+    for K in [float(k) for k in a.sizes.split(",")]:
+        w = K * d
+        o = {"width": w, "depth": w, "height": 2 * w}
+        vals = []
+        for seed in range(1, nseeds + 1):
+            r = runner.run("compression", dict(o, seed=seed), params_file=a.params)
+            vals.append(r["compressive_strength_pa"])
+            rows.append({"width_over_d": K, "seed": seed, "sigma_c": r["compressive_strength_pa"],
+                         "modulus": r["youngs_modulus_pa"], "particles": r["particles"],
+                         "wall_s": r["wall_s"]})
+        m = sum(vals) / len(vals)
+        sd = float(np.std(vals, ddof=1)) if len(vals) > 1 else float("nan")
+        rows.append({"width_over_d": K, "seed": "mean", "sigma_c": m, "modulus": "",
+                     "particles": rows[-1]["particles"], "wall_s": "", "sigma_c_seed_sd": sd})
+        print("K = %g: sigma_c %.4g Pa (sd %.3g over %d seeds)" % (K, m, sd, len(vals)), flush=True)
+    fields = ["width_over_d", "seed", "sigma_c", "sigma_c_seed_sd", "modulus", "particles", "wall_s"]
+    for r in rows:
+        r.setdefault("sigma_c_seed_sd", "")
+    write_csv(os.path.join(a.out, "blocksize.csv"), fields, rows)
+    return 0
+
+
 def cmd_sweep(a, runner):
     out = a.out
     os.makedirs(out, exist_ok=True)
@@ -471,13 +554,63 @@ def cmd_inverse(a, runner):
     # the bending beam's depth: the level-ice thickness the parameters are for (a sheet of
     # thickness h holds h / d spheres through its depth, and sigma_f depends on that count)
     bend_extra = {"depth": a.bending_depth} if a.bending_depth else {}
+    # an fcc / hcp beam's free side faces are weaker than its inside (their rows have fewer
+    # bonds): a narrow beam understates the sheet's strength (docs/calibration.md), --bending-width
+    if a.bending_width:
+        bend_extra["width"] = a.bending_width
+    # the sheet's own lattice (--packing: both specimens) and a compression block wide enough to
+    # be near its size limit (--compression-width-over-d K: K d square, 2 K d tall), loaded along
+    # the lattice axis the sheet is loaded along (--compression-axis x for a sheet pushed along x)
+    comp_extra = {}
+    if a.compression_width_over_d:
+        w = a.compression_width_over_d * d
+        comp_extra = {"width": w, "depth": w, "height": 2 * w}
+    if a.compression_axis:
+        comp_extra["loading-axis"] = a.compression_axis
+    if a.packing:
+        bend_extra["packing"] = a.packing
+        comp_extra["packing"] = a.packing
+    # sigma_c at the size limit: blocks K d and K2 d wide, extrapolated in 1 / K (the weaker
+    # free side faces make sigma_c(K) = sigma_inf - c / K; docs/calibration.md section 7)
+    comp_extra2 = None
+    if a.compression_extrapolate:
+        if not a.compression_width_over_d or a.compression_extrapolate <= a.compression_width_over_d:
+            sys.exit("calibrate.py: --compression-extrapolate K2 needs --compression-width-over-d K < K2")
+        w2 = a.compression_extrapolate * d
+        comp_extra2 = dict(comp_extra, width=w2, depth=w2, height=2 * w2)
+    K1, K2 = a.compression_width_over_d, a.compression_extrapolate
+
+    def sigma_c_of(o, params_file=None):
+        """(sigma_c used as the compressive strength, the K block's run, the K2 block's or None)"""
+        r1 = mean_run("compression", dict(o, **comp_extra), params_file=params_file)
+        if comp_extra2 is None:
+            return r1["compressive_strength_pa"], r1, None
+        r2 = mean_run("compression", dict(o, **comp_extra2), params_file=params_file)
+        s1, s2 = r1["compressive_strength_pa"], r2["compressive_strength_pa"]
+        return s2 + (s2 - s1) * K1 / (K2 - K1), r1, r2
+
 
     base = base_opts()
     base["particle-diameter"] = d
-    for k in ("stiffness-ratio", "bond-friction", "friction", "seed"):
+    for k in ("stiffness-ratio", "bond-friction", "friction", "seed", "strength-cov"):
         v = getattr(a, k.replace("-", "_"))
         if v is not None:
             base[k] = v
+    # with strength scatter the strengths are means over seeds (the scatter is the only thing a
+    # seed changes in a regular lattice without jitter)
+    seeds = [base["seed"] + k for k in range(a.seeds)] if base.get("strength-cov") else [base["seed"]]
+
+    def mean_run(test, o, params_file=None):
+        rs = [runner.run(test, dict(o, seed=k), params_file=params_file) for k in seeds]
+        m = dict(rs[0])
+        for key in ("flexural_strength_pa", "compressive_strength_pa", "youngs_modulus_pa",
+                    "effective_modulus_pa", "wall_s"):
+            if key in m:
+                vals = [r[key] for r in rs]
+                m[key] = sum(vals) / len(vals) if key != "wall_s" else sum(vals)
+                if key != "wall_s" and len(vals) > 1:
+                    m[key + "_seed_sd"] = float(np.std(vals, ddof=1))
+        return m
 
     def evaluate(x, tag):
         o = dict(base)
@@ -485,9 +618,9 @@ def cmd_inverse(a, runner):
         o["bond-shear-strength"] = float(x[1])
         if use_e:
             o["bond-modulus"] = float(x[2])
-        sb = runner.run("bending", dict(o, **bend_extra))
-        sc = runner.run("compression", o)
-        y = [sb["flexural_strength_pa"], sc["compressive_strength_pa"]]
+        sb = mean_run("bending", dict(o, **bend_extra))
+        sig_c, sc, sc2 = sigma_c_of(o)
+        y = [sb["flexural_strength_pa"], sig_c]
         if use_e:
             y.append(sc["youngs_modulus_pa"])
         y = np.array(y, float)
@@ -497,7 +630,9 @@ def cmd_inverse(a, runner):
              "sigma_f": y[0], "sigma_c": y[1], "modulus_compression": sc["youngs_modulus_pa"],
              "modulus_bending": sb["effective_modulus_pa"],
              "err_f_pct": err[0], "err_c_pct": err[1], "err_e_pct": err[2] if use_e else "",
-             "wall_s": sb["wall_s"] + sc["wall_s"]}
+             "sigma_c_block": sc["compressive_strength_pa"],
+             "sigma_c_block2": sc2["compressive_strength_pa"] if sc2 else "",
+             "wall_s": sb["wall_s"] + sc["wall_s"] + (sc2["wall_s"] if sc2 else 0)}
         hist.append(h)
         print("iter %s: sn %.4g ss %.4g Eb %.4g -> sf %.4g (%+.2f %%) sc %.4g (%+.2f %%)%s" % (
             tag, x[0], x[1], h["bond_modulus"], y[0], err[0], y[1], err[1],
@@ -507,6 +642,12 @@ def cmd_inverse(a, runner):
 
     # initial point and Jacobian: from the linear model of the sweep (Jacobian of [sigma_f,
     # sigma_c] against [sigma_b^n, sigma_b^s]) when a sweep.csv is given, else finite differences.
+    if a.start_from:
+        # the starting point from another calibration (e.g. a neighbouring particle size)
+        with open(a.start_from) as f:
+            sp = json.load(f)
+        for k in ("bond-tensile-strength", "bond-shear-strength") + (("bond-modulus",) if use_e else ()):
+            base[k] = float(sp[k])
     x = np.array([base["bond-tensile-strength"], base["bond-shear-strength"]] + ([base["bond-modulus"]] if use_e else []), float)
     n = len(x)
     y = evaluate(x, 0)
@@ -549,16 +690,29 @@ def cmd_inverse(a, runner):
         "bond-friction": base["bond-friction"],
         "friction": base["friction"],
         "seed": base["seed"],
-        # packing is left to each program's default on purpose (see docs/calibration.md):
-        # uniaxial_compression uses hcp (sc never fails along its axis), three_point_bending sc.
-        "packing_compression": "hcp",
-        "packing_bending": "sc",
+        # without --packing, packing is left to each program's default on purpose (see
+        # docs/calibration.md): uniaxial_compression uses hcp (sc never fails along its axis),
+        # three_point_bending sc; with --packing both specimens and the sheet use it.
+        "packing_compression": a.packing or "hcp",
+        "packing_bending": a.packing or "sc",
         "target_flexural_strength_pa": a.target_flexural,
         "target_compressive_strength_pa": a.target_compressive,
         "calibration_iterations": it,
     }
+    if a.packing:
+        params["packing"] = a.packing
+    if a.compression_axis:
+        params["loading-axis"] = a.compression_axis
+    if base.get("strength-cov"):
+        params["strength-cov"] = base["strength-cov"]
+        params["calibration_seeds"] = len(seeds)
     if a.bending_depth:
         params["calibration_bending_depth_m"] = a.bending_depth
+    if a.bending_width:
+        params["calibration_bending_width_m"] = a.bending_width
+    for k in ("width", "depth", "height"):
+        if k in comp_extra:
+            params["calibration_compression_%s_m" % k] = comp_extra[k]
     if use_e:
         params["target_youngs_modulus_pa"] = a.target_modulus
     ppath = os.path.join(out, "params.json")
@@ -566,14 +720,22 @@ def cmd_inverse(a, runner):
 
     # verify: both examples with --params params.json, nothing else but the run options
     print("verify with --params %s" % ppath, flush=True)
-    vb = runner.run("bending", dict(bend_extra), params_file=ppath)
-    vc = runner.run("compression", {}, params_file=ppath)
+    vb = mean_run("bending", dict(bend_extra), params_file=ppath)
+    vsig_c, vc, vc2 = sigma_c_of({}, params_file=ppath)
     params["flexural_strength_pa"] = vb["flexural_strength_pa"]
-    params["compressive_strength_pa"] = vc["compressive_strength_pa"]
+    params["compressive_strength_pa"] = vsig_c
+    if vc2:
+        params["calibration_compression_extrapolated_from_width_over_d"] = [K1, K2]
+        params["compressive_strength_block_pa"] = vc["compressive_strength_pa"]
+        params["compressive_strength_block2_pa"] = vc2["compressive_strength_pa"]
     params["youngs_modulus_pa"] = vc["youngs_modulus_pa"]
     params["effective_modulus_bending_pa"] = vb["effective_modulus_pa"]
+    for key, v in (("flexural_strength_seed_sd_pa", vb), ("compressive_strength_seed_sd_pa", vc)):
+        src = "flexural_strength_pa_seed_sd" if key.startswith("flex") else "compressive_strength_pa_seed_sd"
+        if src in v:
+            params[key] = v[src]
     params["flexural_error_pct"] = 100.0 * (vb["flexural_strength_pa"] - a.target_flexural) / a.target_flexural
-    params["compressive_error_pct"] = 100.0 * (vc["compressive_strength_pa"] - a.target_compressive) / a.target_compressive
+    params["compressive_error_pct"] = 100.0 * (vsig_c - a.target_compressive) / a.target_compressive
     if use_e:
         params["modulus_error_pct"] = 100.0 * (vc["youngs_modulus_pa"] - a.target_modulus) / a.target_modulus
     write_atomic(ppath, json.dumps(params, indent=2) + "\n")
@@ -582,7 +744,7 @@ def cmd_inverse(a, runner):
         (not use_e or abs(params["modulus_error_pct"]) < 5)
     print("verification %s: sigma_f %.4g Pa (%+.2f %%), sigma_c %.4g Pa (%+.2f %%)%s" % (
         "PASSED" if ok else "FAILED", vb["flexural_strength_pa"], params["flexural_error_pct"],
-        vc["compressive_strength_pa"], params["compressive_error_pct"],
+        vsig_c, params["compressive_error_pct"],
         (", E %.4g Pa (%+.2f %%)" % (vc["youngs_modulus_pa"], params["modulus_error_pct"])) if use_e else ""))
     return 0 if ok else 1
 
@@ -629,6 +791,12 @@ def main():
     sw.add_argument("--compression-sizes", default="",
                     help="further depth / d values run for the compression test only (e.g. 10,12)")
     sw.add_argument("--only", default="", help="comma list of sweeps to run (names as in the CSV, plus size, quasistatic)")
+    lt = sub.add_parser("lattice", help="the specimens' lattice and orientation (lattice.csv)")
+    lt.add_argument("--seeds", type=int, default=1, help="seeds of the scattered cases (default 1)")
+    bs = sub.add_parser("blocksize", help="a calibration's sigma_c against the block width (blocksize.csv)")
+    bs.add_argument("--params", required=True, help="the calibrated params.json")
+    bs.add_argument("--sizes", default="8,12,16", help="block width / d values (default 8,12,16)")
+    bs.add_argument("--seeds", type=int, default=3, help="seeds with strength scatter (default 3)")
     inv = sub.add_parser("inverse", help="calibrate the bond strengths to target strengths")
     inv.add_argument("--target-flexural", type=float, default=0.6e6)
     inv.add_argument("--target-compressive", type=float, default=2.0e6)
@@ -638,10 +806,32 @@ def main():
     inv.add_argument("--bending-depth", type=float, default=None,
                      help="depth of the bending beam [m] (default: the example's, 0.25 m); "
                           "use the ice thickness the parameters are for")
+    inv.add_argument("--bending-width", type=float, default=None,
+                     help="width of the bending beam [m] (default: the example's, 0.25 m)")
     inv.add_argument("--stiffness-ratio", type=float, default=None)
     inv.add_argument("--bond-friction", type=float, default=None)
     inv.add_argument("--friction", type=float, default=None)
-    inv.add_argument("--seed", type=int, default=None)
+    inv.add_argument("--seed", type=int, default=None, help="the (first) seed")
+    inv.add_argument("--packing", choices=("sc", "fcc", "hcp"), default=None,
+                     help="lattice of both specimens (the sheet's); default: each program's own "
+                          "(compression hcp, bending sc)")
+    inv.add_argument("--compression-axis", choices=("x", "y", "z"), default=None,
+                     help="the lattice axis along the compression load (x: a sheet's in-plane "
+                          "direction; default the program's, z)")
+    inv.add_argument("--compression-width-over-d", type=float, default=None,
+                     help="compression block K d wide and deep, 2 K d tall (default: the "
+                          "program's 0.3 x 0.3 x 0.6 m); docs/calibration.md: K >= 12 is within "
+                          "5 %% of the size limit")
+    inv.add_argument("--compression-extrapolate", type=float, default=None,
+                     help="K2 > K: sigma_c is extrapolated to the size limit in 1 / K from blocks "
+                          "K d and K2 d wide")
+    inv.add_argument("--strength-cov", type=float, default=None,
+                     help="bond strength scatter (coefficient of variation), as the scenes use it")
+    inv.add_argument("--seeds", type=int, default=3,
+                     help="with --strength-cov: strengths are the means over this many seeds "
+                          "(default 3)")
+    inv.add_argument("--start-from", default=None,
+                     help="params.json whose bond strengths are the starting point")
     inv.add_argument("--tol", type=float, default=0.02, help="stop when every error is below this fraction (default 0.02)")
     inv.add_argument("--max-iter", type=int, default=6)
     inv.add_argument("--sweep-csv", default=None, help="sweep.csv whose strength sweeps give the initial Jacobian")
@@ -650,6 +840,10 @@ def main():
     if a.mode == "sweep":
         cmd_sweep(a, runner)
         return 0
+    if a.mode == "lattice":
+        return cmd_lattice(a, runner)
+    if a.mode == "blocksize":
+        return cmd_blocksize(a, runner)
     return cmd_inverse(a, runner)
 
 

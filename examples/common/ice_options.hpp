@@ -166,10 +166,12 @@ inline double sheet_particles(const IceScene& s, double length, double width) {
   return pack::site_bound(b);
 }
 
-/// The calibrated parameter file for ice thickness h and particle diameter d, "" if none:
-/// docs/calibration/cone/h<h>_d<d>/params.json, h with %g, d with 3 decimals (trailing zeros
-/// dropped), e.g. h0.2_d0.1, h0.2_d0.067.
-inline std::string default_params_file(double h, double d) {
+/// The calibrated parameter file for a sheet of lattice l, ice thickness h and particle diameter
+/// d, "" if none: docs/calibration/cone/h<h>_d<d>/params.json for simple cubic (its compression
+/// block is hcp: sc never fails along its axis), <packing>_h<h>_d<d>/params.json for fcc and hcp
+/// (both specimens of the sheet's own lattice); h with %g, d with 3 decimals (trailing zeros
+/// dropped), e.g. h0.2_d0.1, fcc_h0.2_d0.067.
+inline std::string default_params_file(pack::Lattice l, double h, double d) {
   auto fmt = [](double x, const char* f) {
     char buf[32];
     std::snprintf(buf, sizeof buf, f, x);
@@ -180,8 +182,11 @@ inline std::string default_params_file(double h, double d) {
     }
     return t;
   };
+  const std::string lattice =
+      l == pack::Lattice::simple_cubic ? std::string() : std::string(pack::to_string(l)) + "_";
+  const std::string name = lattice + "h" + fmt(h, "%g") + "_d" + fmt(d, "%.3f");
   const auto p = (std::filesystem::path(ICEDEM_EXAMPLE_DIR) / ".." / ".." / "docs" / "calibration" /
-                  "cone" / ("h" + fmt(h, "%g") + "_d" + fmt(d, "%.3f")) / "params.json")
+                  "cone" / name / "params.json")
                      .lexically_normal();
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
@@ -190,15 +195,16 @@ inline std::string default_params_file(double h, double d) {
 /// thread count and creates the output directory.
 inline IceScene read_ice_scene(Options& o) {
   IceScene s;
-  // Bond parameters: by default the calibration for this sheet's thickness and particle size
-  // (docs/calibration/cone/h<h>_d<d>/params.json: sigma_f = 0.6 MPa, sigma_c = 2.0 MPa with a
-  // bending beam of the sheet's own depth), when there is one; --params FILE names another,
+  // Bond parameters: by default the calibration for this sheet's lattice, thickness and particle
+  // size (docs/calibration/cone/[<packing>_]h<h>_d<d>/params.json: sigma_f = 0.6 MPa, sigma_c = 2.0
+  // MPa with a bending beam of the sheet's own depth), when there is one; --params FILE names
+  // another,
   // --params none keeps the built-in option defaults.
   s.params_file = o.str("params");
   bool no_calibration = false;
   if (s.params_file.empty()) {
-    s.params_file =
-        default_params_file(o.positive("ice-thickness"), o.positive("particle-diameter"));
+    s.params_file = default_params_file(lattice_option(o), o.positive("ice-thickness"),
+                                        o.positive("particle-diameter"));
     no_calibration = s.params_file.empty();
   }
   if (s.params_file == "none") s.params_file.clear();
@@ -309,7 +315,8 @@ inline IceScene read_ice_scene(Options& o) {
                " m (calibrate for it: docs/calibration.md)\n";
   }
   if (!s.quiet && no_calibration)
-    s.note = o.program() + ": note: no calibrated bond parameters for h = " + Json::num(s.h) +
+    s.note = o.program() + ": note: no calibrated bond parameters for packing " +
+             pack::to_string(s.sheet.lattice) + ", h = " + Json::num(s.h) +
              " m, d = " + Json::num(s.d) +
              " m in docs/calibration/cone; the option defaults are used (calibrate: "
              "docs/calibration.md)\n";

@@ -27,6 +27,9 @@ int run(int argc, char** argv) {
   o.add("packing", "hcp",
         "lattice: sc, fcc or hcp (this test: hcp; sc carries no shear along its axis and never "
         "fails)");
+  o.add("loading-axis", "z",
+        "the lattice axis along the load: z (across fcc / hcp layers, the default), x (along hcp "
+        "rows: a level-ice sheet's in-plane direction) or y");
   cli::add_lab_options(o);
   o.add("width", "0.3", "specimen width along x [m]", cli::positive_up_to(100));
   o.add("depth", "0.3", "specimen depth along y [m]", cli::positive_up_to(100));
@@ -50,6 +53,10 @@ int run(int argc, char** argv) {
   cs.ramp_time = o.non_negative("ramp-time");
   cs.max_strain = o.in_range("max-strain", 0, 0.5, true, false);
   cs.stop_fraction = s.stop_fraction;
+  const std::string axis = o.str("loading-axis");
+  if (axis != "x" && axis != "y" && axis != "z")
+    throw cli::UsageError("--loading-axis = " + axis + ": must be x, y or z");
+  cs.axis = axis[0] - 'x';
   cli::check_specimen(s.m, {cs.width, cs.depth, cs.height},
                       "--width = " + o.str("width") + ", --depth = " + o.str("depth") +
                           ", --height = " + o.str("height"));
@@ -143,6 +150,7 @@ int run(int argc, char** argv) {
   j.set("strain_rate_1_s", cs.speed / test.height());
   j.set("ramp_time_s", cs.ramp_time);
   j.set("max_strain", cs.max_strain);
+  j.set("loading_axis", axis);
   j.set("stop_fraction", s.stop_fraction);
   cli::put_lab_settings(j, s, dt);
   j.set("csv", csv_path.string());

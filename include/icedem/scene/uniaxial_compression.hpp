@@ -8,6 +8,12 @@
 // out), the stress (top platen force / cross-section). The test ends once the stress has fallen
 // below stop_fraction of the peak after the peak (with a bond broken), or at max_strain.
 // Results: sigma_c (the peak), Young's modulus from the rising branch (20-50 % of the peak).
+//
+// The lattice's orientation: pack::box lays fcc and hcp layers normal to z (hcp rows along x),
+// so by default the prism is loaded across the layers. A level-ice sheet of the same lattice is
+// pushed in its plane, along x: axis = 0 builds the prism with the lattice's x along the
+// loading direction (the box is laid out with its height along x, then every position rotated
+// by the cyclic permutation (x, y, z) -> (y, z, x) of the axes, a proper rotation).
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -20,13 +26,28 @@ namespace icedem::scene {
 struct CompressionSpec {
   double width = 0.3, depth = 0.3, height = 0.6;
   double speed = 0.05, ramp_time = 0.002, max_strain = 0.01, stop_fraction = 0.5;
+  int axis = 2;  ///< the lattice axis along the loading direction: 0 x, 1 y, 2 z (pack::box's)
 };
+
+/// The prism's spheres, the lattice axis c.axis along z (the loading direction), width along
+/// x and depth along y. InputError for an axis other than 0, 1, 2.
+inline pack::Packing<double> compression_packing(const LabMaterial& m, const CompressionSpec& c) {
+  require(c.axis >= 0 && c.axis <= 2, "compression lattice axis", c.axis, "0 (x), 1 (y) or 2 (z)");
+  const int a = c.axis, b = (a + 1) % 3, e = (a + 2) % 3;
+  Vec3<double> size;
+  size[a] = c.height;
+  size[b] = c.width;
+  size[e] = c.depth;
+  pack::Packing<double> pk = lab_packing(m, size);
+  if (a == 2) return pk;
+  for (auto& p : pk.positions) p = Vec3<double>(p[b], p[e], p[a]);
+  return pk;
+}
 
 class UniaxialCompression {
  public:
   UniaxialCompression(const LabMaterial& m, const CompressionSpec& c)
-      : spec_(c),
-        sim_(make_lab_simulation<double>(m, lab_packing(m, {c.width, c.depth, c.height}))) {
+      : spec_(c), sim_(make_lab_simulation<double>(m, compression_packing(m, c))) {
     ex_ = extents(sim_.particles());
     const double w = ex_.size().x(), dp = ex_.size().y(), h = ex_.size().z();
     const double margin = 0.5 * std::max(w, dp), t = std::max(m.diameter, 0.1 * h);
