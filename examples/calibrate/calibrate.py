@@ -656,11 +656,11 @@ def cmd_inverse(a, runner):
         J = jacobian_from_sweep(a.sweep_csv, use_e, d)
         if J is not None:
             print("initial Jacobian from %s:\n%s" % (a.sweep_csv, J))
-    if J is None:
+    if J is None and a.max_iter > 0 and not np.all(np.abs(y - targets) / targets < a.tol):
         J = np.zeros((n, n))
         for i in range(n):
             xp = x.copy()
-            xp[i] *= 1.25
+            xp[i] *= a.fd_step
             yp = evaluate(xp, "fd%d" % i)
             J[:, i] = (yp - y) / (xp[i] - x[i])
     # strengths are nearly proportional to the bond strengths: a homogeneous model (y = J x)
@@ -832,6 +832,8 @@ def main():
                           "(default 3)")
     inv.add_argument("--start-from", default=None,
                      help="params.json whose bond strengths are the starting point")
+    inv.add_argument("--fd-step", type=float, default=1.25,
+                     help="factor of the finite-difference steps of the first Jacobian (default 1.25)")
     inv.add_argument("--tol", type=float, default=0.02, help="stop when every error is below this fraction (default 0.02)")
     inv.add_argument("--max-iter", type=int, default=6)
     inv.add_argument("--sweep-csv", default=None, help="sweep.csv whose strength sweeps give the initial Jacobian")

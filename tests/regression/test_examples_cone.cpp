@@ -203,3 +203,35 @@ TEST_CASE("cone_ice refuses bad input with status 2 and one line", "[regression]
   CHECK(r.err.rfind("cone_ice: ICEDEM_SIMD = 'avx512'", 0) == 0);
   CHECK(!fs::exists(out));
 }
+
+TEST_CASE("cone_ice: the calibration of the sheet's own lattice is the default",
+          "[regression][examples]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  // 0.2 m ice of 0.1 m spheres, 1 ms run: the summary names the file the bond parameters came
+  // from. sc: docs/calibration/cone/h0.2_d0.1 (hcp compression block, sc beam); fcc:
+  // fcc_h0.2_d0.1 (both specimens fcc, the sheet's lattice); hcp: none, the note says so and
+  // the option defaults are used.
+  auto args = [](const fs::path& out, const char* packing) {
+    return std::vector<std::string>{"--packing", packing, "--duration", "0.001", "--threads", "1",
+                                    "--no-plot", "--out", out.string()};
+  };
+  for (const char* p : {"sc", "fcc", "hcp"}) {
+    const fs::path out = work_dir() / (std::string("lattice_") + p);
+    fs::remove_all(out);
+    const auto r = run(args(out, p), std::string("lattice_") + p);
+    const auto j = check_summary(r, out, {"params_file"});
+    INFO("packing " << p << ": params_file " << j.at("params_file"));
+    const std::string f = j.at("params_file");
+    if (std::string(p) == "sc") {
+      CHECK(f.find("/h0.2_d0.1/params.json") != std::string::npos);
+    } else if (std::string(p) == "fcc") {
+      CHECK(f.find("/fcc_h0.2_d0.1/params.json") != std::string::npos);
+    } else {
+      CHECK(f.empty());
+      CHECK(r.err.find("no calibrated bond parameters for packing hcp") != std::string::npos);
+    }
+  }
+}
