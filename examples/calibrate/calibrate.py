@@ -838,6 +838,10 @@ def main():
     inv.add_argument("--max-iter", type=int, default=6)
     inv.add_argument("--sweep-csv", default=None, help="sweep.csv whose strength sweeps give the initial Jacobian")
     a = ap.parse_args()
+    if getattr(a, "seeds", 1) < 1:
+        ap.error("--seeds = %d: must be >= 1" % a.seeds)
+    if getattr(a, "fd_step", 2.0) <= 1.0:
+        ap.error("--fd-step = %g: must be > 1" % a.fd_step)
     runner = Runner(a.bin, a.work, a.threads, not a.no_cache)
     if a.mode == "sweep":
         cmd_sweep(a, runner)
