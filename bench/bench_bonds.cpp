@@ -8,6 +8,8 @@
 // Arguments: {side, threads}; side^3 particles, 3 side^2 (side - 1) bonds:
 // side 32 -> 95 232 bonds (~1e5), side 70 -> 1 014 300 bonds (~1e6).
 // Counters: per_bond_step, per_particle_step (seconds, SI prefix in the console).
+// BM_BondStep_Mixed: the same with the bond loads and normals kept in float (mixed precision,
+// ParallelBond<double, MohrCoulomb<double>, float>), beside BM_BondStep as its baseline.
 //
 // BM_ParallelBondUpdate: parallel_bond_update in a tight loop over structure-of-arrays inputs
 // (positions, velocities, spins, previous loads and normals), writing the new loads back and
@@ -33,11 +35,14 @@ benchmark::Counter per_item(double count) {
       count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-using BondSim = icedem::Simulation<double, icedem::NoContact<double>,
-                                   icedem::ParallelBond<double, icedem::MohrCoulomb<double>>,
-                                   icedem::NoBroadphase>;
+template <class State = double>
+using BondSimOf =
+    icedem::Simulation<double, icedem::NoContact<double>,
+                       icedem::ParallelBond<double, icedem::MohrCoulomb<double>, State>,
+                       icedem::NoBroadphase>;
 
-BondSim bonded_block(std::int64_t side) {
+template <class State = double>
+BondSimOf<State> bonded_block(std::int64_t side) {
   constexpr double d = 0.1, r = 0.05;
   icedem::pack::BoxSpec spec;
   spec.size = {static_cast<double>(side) * d, static_cast<double>(side) * d,
@@ -59,15 +64,16 @@ BondSim bonded_block(std::int64_t side) {
   icedem::MohrCoulomb<double>::params mp;
   mp.tensile_strength = 1e12;
   mp.shear_strength = 1e12;
-  BondSim sim(std::move(p), {}, {bp, icedem::MohrCoulomb<double>(mp)});
+  BondSimOf<State> sim(std::move(p), {}, {bp, icedem::MohrCoulomb<double>(mp)});
   sim.bond_touching();
   return sim;
 }
 
-void BM_BondStep(benchmark::State& state) {
+template <class State>
+void bond_step(benchmark::State& state) {
   const std::int64_t side = state.range(0);
   icedem::set_threads(static_cast<int>(state.range(1)));
-  BondSim sim = bonded_block(side);
+  auto sim = bonded_block<State>(side);
   const double dt = 1e-5;
   sim.check_timestep(dt);
   sim.initialize();
@@ -79,22 +85,23 @@ void BM_BondStep(benchmark::State& state) {
   state.counters["per_bond_step"] = per_item(bonds);
   state.counters["per_particle_step"] = per_item(n);
   state.counters["bonds"] = bonds;
+  state.counters["bond_bytes"] = static_cast<double>(sim.bonds().bytes()) / bonds;
 }
-BENCHMARK(BM_BondStep)
-    ->ArgNames({"side", "threads"})
-    ->Args({32, 1})
-    ->Args({32, 2})
-    ->UseRealTime()
-    ->ComputeStatistics("min", min_of)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BondStep)
-    ->ArgNames({"side", "threads"})
-    ->Args({70, 1})
-    ->Args({70, 2})
-    ->Iterations(10)
-    ->UseRealTime()
-    ->ComputeStatistics("min", min_of)
-    ->Unit(benchmark::kMillisecond);
+void BM_BondStep(benchmark::State& state) { bond_step<double>(state); }
+void BM_BondStep_Mixed(benchmark::State& state) { bond_step<float>(state); }
+// 10^5 bonds, then 10^6 (10 iterations), on 1 and 2 threads
+void small_block(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"side", "threads"})->Args({32, 1})->Args({32, 2});
+  b->UseRealTime()->ComputeStatistics("min", min_of)->Unit(benchmark::kMillisecond);
+}
+void large_block(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"side", "threads"})->Args({70, 1})->Args({70, 2})->Iterations(10);
+  b->UseRealTime()->ComputeStatistics("min", min_of)->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_BondStep)->Apply(small_block);
+BENCHMARK(BM_BondStep_Mixed)->Apply(small_block);
+BENCHMARK(BM_BondStep)->Apply(large_block);
+BENCHMARK(BM_BondStep_Mixed)->Apply(large_block);
 
 void BM_ParallelBondUpdate(benchmark::State& state) {
   const auto m = static_cast<Eigen::Index>(state.range(0));

@@ -45,11 +45,11 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
-template <class S>
+template <class S, class State>
 int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps, bool quiet,
               const std::filesystem::path& out) {
   icedem::cli::Stopwatch setup_clock;
-  auto sim = icedem::plate::make_standard<S>(spec);
+  auto sim = icedem::plate::make_standard<S, State>(spec);
   // --restart: the run continues from the checkpoint's step up to --steps in all (the plate's
   // size and scalar must be the checkpoint's; --steps and --threads may change)
   const long long start =
@@ -63,7 +63,7 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
   if (!quiet)
     icedem::cli::info() << "benchmark_plate: " << n << " particles, " << bonds << " bonds, "
                         << steps << " steps of " << spec.dt << " s, " << icedem::max_threads()
-                        << " threads, " << (sizeof(S) == 4 ? "float" : "double") << " (set-up "
+                        << " threads, " << icedem::cli::scalar_name<S, State>() << " (set-up "
                         << setup_s << " s)\n";
 
   const long long every = steps >= 10 ? steps / 10 : 1;
@@ -92,7 +92,7 @@ int run_plate(const Options& o, const icedem::plate::Spec& spec, long long steps
   j.set("contacts", static_cast<long long>(sim.active_contacts()));
   j.set("rebuilds", static_cast<long long>(sim.rebuilds()));
   j.set("threads", icedem::max_threads());
-  j.set("scalar", sizeof(S) == 4 ? "float" : "double");
+  j.set("scalar", icedem::cli::scalar_name<S, State>());
   j.set("simd", icedem::cpu::name(icedem::cpu::simd_level()));  // the bond update's clone
   j.set("dt", spec.dt);
   j.set("setup_s", setup_s);
@@ -138,7 +138,7 @@ int run(int argc, char** argv) {
   if (threads > 0) icedem::set_threads(threads);
 
   return icedem::cli::with_scalar(
-      o, [&]<class S>() { return run_plate<S>(o, spec, steps, quiet, out); });
+      o, [&]<class S, class State>() { return run_plate<S, State>(o, spec, steps, quiet, out); });
 }
 
 }  // namespace

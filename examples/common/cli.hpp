@@ -448,20 +448,28 @@ inline void add_common(Options& o, const std::string& out_default) {
   o.flag("quiet", "no progress on stderr");
 }
 
-/// Declares --scalar: the floating-point type of the whole simulation (double or float).
+/// Declares --scalar: the floating-point type of the whole simulation (double or float), or
+/// mixed: double, with the bonds' loads and normals kept in float between steps.
 inline void add_scalar_option(Options& o) {
   o.add("scalar", "double",
-        "floating-point type of the whole simulation: double or float (float: to measure what "
-        "single precision costs)");
+        "floating-point type: double, float (the whole simulation: to measure what single "
+        "precision costs) or mixed (double, the bond loads stored in float: 44 B per bond less)");
 }
-/// Calls run.template operator()<S>() with S = double or float as --scalar names it; any other
-/// value is a usage error (exit status 2).
+/// Calls run.template operator()<S, State>() with (S, State) = (double, double), (float,
+/// float) or (double, float) as --scalar names double, float or mixed; any other value is a
+/// usage error (exit status 2).
 template <class F>
 int with_scalar(const Options& o, F&& run) {
   const std::string s = o.str("scalar");
-  if (s == "float") return run.template operator()<float>();
-  if (s != "double") throw UsageError("--scalar = " + s + ": must be double or float");
-  return run.template operator()<double>();
+  if (s == "float") return run.template operator()<float, float>();
+  if (s == "mixed") return run.template operator()<double, float>();
+  if (s != "double") throw UsageError("--scalar = " + s + ": must be double, float or mixed");
+  return run.template operator()<double, double>();
+}
+/// The name of a (scalar, bond state) pair as --scalar spells it.
+template <class S, class State>
+constexpr const char* scalar_name() {
+  return sizeof(S) == 4 ? "float" : sizeof(State) == 4 ? "mixed" : "double";
 }
 
 /// The most particles a program here builds, and about how much memory each takes (particle

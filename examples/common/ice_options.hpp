@@ -514,6 +514,7 @@ void put_ice_run(Json& j, const IceScene& sc, const Sim& sim, const StepPlan& pl
   j.set("threads", max_threads());
   j.set("simd", cpu::name(cpu::simd_level()));  // the bond update's vector clone
   j.set("damping", sc.damping);
+  j.set("scalar", sc.mixed_precision ? "mixed" : "double");  // mixed: float bond loads
   j.set("contact_coordination", sc.so.contact_coordination);
   j.set("params_file", sc.params_file);
 }

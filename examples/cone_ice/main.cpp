@@ -34,9 +34,9 @@ struct SeedResult {
 
 /// One run of the scene: the simulation, its records, plot and summary in sc.out.
 int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, SeedResult& res) {
-  return scene::with_damping(sc.damping, [&](auto damping) -> int {
+  return scene::with_ice_policies(sc, [&](auto damping, auto state) -> int {
     // the gap is measured from the widest part of the cone the sheet can touch
-    auto sim = scene::make_ice_sim(
+    auto sim = scene::make_ice_sim<decltype(damping), typename decltype(state)::type>(
         sc, scene::floating_sheet(sc, -sc.r_contact() - sc.gap, 0, Ls, W), damping);
     using Sim = std::decay_t<decltype(*sim)>;
     const auto shape = sc.cone.at(0, 0);
@@ -236,8 +236,19 @@ int main(int argc, char** argv) {
           "the loads over all of them with 95 % intervals; needs a source of randomness "
           "(--strength-cov, --radius-scatter or --jitter)",
           cli::within(1, 1000));
+    o.add("scalar", "double",
+          "double, or mixed: double with the bond loads stored in float between steps (44 B per "
+          "bond less; docs/performance.md)");
     if (!o.parse(argc, argv)) return 0;
-    const cli::IceScene sc = cli::read_ice_scene(o);
+    const cli::IceScene sc = [&] {
+      cli::IceScene s = cli::read_ice_scene(o);
+      const std::string p = o.str("scalar");
+      if (p != "double" && p != "mixed")
+        throw cli::UsageError("--scalar = " + p +
+                              ": must be double or mixed (the cone scene runs in double)");
+      s.mixed_precision = p == "mixed";
+      return s;
+    }();
     if (!(sc.duration > 0))
       throw cli::UsageError("--duration = " + o.str("duration") + ": must be > 0");
     const double Ls = sc.sheet_length_or_default(), W = sc.sheet_width_or_default();

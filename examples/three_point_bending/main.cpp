@@ -23,7 +23,7 @@ namespace {
 using namespace icedem;
 using cli::Json;
 
-template <class S>
+template <class S, class State>
 int run_as(cli::Options& o) {
   const cli::LabRun s = cli::read_lab(o);
   const scene::BendingSpec b = cli::read_bending(o, s);
@@ -32,7 +32,7 @@ int run_as(cli::Options& o) {
   cli::Stopwatch wall;
   const auto test_ptr = [&] {
     try {
-      return std::make_unique<scene::ThreePointBending<S>>(s.m, b);
+      return std::make_unique<scene::ThreePointBending<S, State>>(s.m, b);
     } catch (const InputError& e) {  // "overhang = ...": the beam does not reach its supports
       const std::string m = e.what();
       if (m.rfind("overhang", 0) == 0) throw cli::UsageError("--" + m);
@@ -65,7 +65,7 @@ int run_as(cli::Options& o) {
   // --checkpoint-every / --restart: the checkpoint carries the configuration, the history and
   // the CSV rows so far; a restarted run goes on from its step and reports the whole test
   const std::int64_t start = cli::lab_checkpointing(o, test, sim, s, csv, {"max-deflection"});
-  io::FrameSeries<scene::LabSim<S>> vtk(s.out, s.vtk_every, sim, start > 0);
+  io::FrameSeries<scene::LabSim<S, State>> vtk(s.out, s.vtk_every, sim, start > 0);
   const auto& c = sim.cracks();
   const std::string stop_reason = cli::run_lab(
       test, sim, dt.dt, test.max_steps(dt.dt), start > 0, s, csv, vtk, progress, "max_deflection",
@@ -95,7 +95,7 @@ int run_as(cli::Options& o) {
   const double defl_peak = test.deflection.empty() ? 0.0 : test.deflection[ip];
   Json j;
   j.set("program", "three_point_bending");
-  j.set("scalar", sizeof(S) == 4 ? "float" : "double");
+  j.set("scalar", cli::scalar_name<S, State>());
   j.set("peak_force_n", peak);
   j.set("flexural_strength_pa", sigma_f);
   j.set("deflection_at_peak_m", defl_peak);
@@ -157,7 +157,7 @@ int run(int argc, char** argv) {
   cli::add_scalar_option(o);
   cli::add_checkpoint_options(o);
   if (!o.parse(argc, argv)) return 0;
-  return cli::with_scalar(o, [&]<class S>() { return run_as<S>(o); });
+  return cli::with_scalar(o, [&]<class S, class State>() { return run_as<S, State>(o); });
 }
 
 }  // namespace

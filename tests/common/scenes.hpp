@@ -16,9 +16,9 @@ inline LinearContact<double> elastic_linear(double kn) {
   return LinearContact<double>(p);
 }
 
-template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>>
-using ImpactSim = Simulation<S, LinearContact<S>, ParallelBond<S, MohrCoulomb<S>>, CellList, Body,
-                             NoDamping, Integrator>;
+template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>, class State = S>
+using ImpactSim = Simulation<S, LinearContact<S>, ParallelBond<S, MohrCoulomb<S>, State>, CellList,
+                             Body, NoDamping, Integrator>;
 
 struct ImpactSpec {
   int n = 4;                 ///< spheres per edge of the cubic block
@@ -33,9 +33,10 @@ struct ImpactSpec {
 
 /// A bonded simple-cubic block (n^3 spheres of ice, every lattice neighbour bonded, Mohr-Coulomb
 /// bonds with scattered strengths) flying at `speed` into a fixed rigid plate, the plane x = 0;
-/// frictional linear contacts between fragments and with the plate; no gravity.
-template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>>
-ImpactSim<S, Integrator, Body> impact_block(const ImpactSpec& sp = {}) {
+/// frictional linear contacts between fragments and with the plate; no gravity. State: the
+/// bonds' load type (float beside a double S: mixed precision).
+template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>, class State = S>
+ImpactSim<S, Integrator, Body, State> impact_block(const ImpactSpec& sp = {}) {
   pack::BoxSpec b;
   b.origin = {sp.gap, 0, 0};
   b.size = {sp.n * sp.d, sp.n * sp.d, sp.n * sp.d};
@@ -53,9 +54,9 @@ ImpactSim<S, Integrator, Body> impact_block(const ImpactSpec& sp = {}) {
   typename LinearContact<S>::params cp{S(1e7), S(4e6), S(0.3), S(0.5)};
   SimulationOptions so;
   so.skin = sp.skin;
-  ImpactSim<S, Integrator, Body> sim(std::move(ps), LinearContact<S>(cp),
-                                     ParallelBond<S, MohrCoulomb<S>>(bp, MohrCoulomb<S>(mc)), {},
-                                     {}, {}, {}, so);
+  ImpactSim<S, Integrator, Body, State> sim(
+      std::move(ps), LinearContact<S>(cp),
+      ParallelBond<S, MohrCoulomb<S>, State>(bp, MohrCoulomb<S>(mc)), {}, {}, {}, {}, so);
   sim.bond_touching();
   sim.add_structure(geom::Plane<S>{Vec3<S>(0, 0, 0), Vec3<S>(1, 0, 0)}, LinearContact<S>(cp),
                     "plate");
@@ -67,12 +68,12 @@ ImpactSim<S, Integrator, Body> impact_block(const ImpactSpec& sp = {}) {
 /// in at `press_speed`: the block is crushed, bonds
 /// break progressively and the fragments stay packed in frictional contact with each other and
 /// with both plates.
-template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>>
-ImpactSim<S, Integrator, Body> crushed_block(ImpactSpec sp = {}, double press_speed = 5,
-                                             double tilt = 0.5) {
+template <class S, class Integrator = VelocityVerlet, class Body = NoBodyForce<S>, class State = S>
+ImpactSim<S, Integrator, Body, State> crushed_block(ImpactSpec sp = {}, double press_speed = 5,
+                                                    double tilt = 0.5) {
   sp.speed = 0;
   sp.gap = 0;
-  auto sim = impact_block<S, Integrator, Body>(sp);
+  auto sim = impact_block<S, Integrator, Body, State>(sp);
   typename LinearContact<S>::params cp{S(1e7), S(4e6), S(0.3), S(0.5)};
   sim.add_structure(geom::Plane<S>{Vec3<S>(S(sp.n * sp.d + 0.001), 0, 0), Vec3<S>(-1, S(tilt), 0)},
                     LinearContact<S>(cp), "press", Vec3<S>(S(-press_speed), 0, 0));

@@ -214,6 +214,36 @@ TEST_CASE("three_point_bending --scalar float = double where a step moves well p
         Approx(number(j["double"], "peak_force_n")).epsilon(0.06));
 }
 
+TEST_CASE("three_point_bending --scalar mixed = double within 1 % at the calibration speed",
+          "[regression][examples][heavy]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  // The default beam at the calibration speed (0.01 m/s), where the float build is wrong by tens
+  // of per cent (the roller's steps fall below half an ulp of the positions): mixed precision
+  // keeps positions in double and only the bonds' loads in float, whose rounding (2^-24 of the
+  // load per step, a random walk to ~1e-5 over the test's ~4e4 steps) is far below the 1 % the
+  // performance issue allows for the flexural strength and the slope. Measured: sigma_f +0.06 %,
+  // slope +0.03 % (and within 0.12 % / 0.02 % on five seeds of the fcc calibration beam:
+  // docs/performance.md); a bond that broke in another order would show as ~1-3 %.
+  std::map<std::string, std::map<std::string, std::string>> j;
+  for (const char* sc : {"double", "mixed"}) {
+    const fs::path out = work_dir() / (std::string("tpb_mixed_") + sc);
+    fs::remove_all(out);
+    const Result r =
+        run("three_point_bending",
+            {"--scalar", sc, "--threads", "1", "--no-plot", "--quiet", "--out", out.string()},
+            std::string("tpb_mixed_") + sc);
+    j[sc] = check_summary(r, out, {"scalar", "flexural_strength_pa", "elastic_slope_n_m"});
+    CHECK(j[sc].at("scalar") == sc);
+  }
+  CHECK(number(j["mixed"], "elastic_slope_n_m") ==
+        Approx(number(j["double"], "elastic_slope_n_m")).epsilon(0.01));
+  CHECK(number(j["mixed"], "flexural_strength_pa") ==
+        Approx(number(j["double"], "flexural_strength_pa")).epsilon(0.01));
+}
+
 TEST_CASE("three_point_bending with unbreakable bonds: mid-span stiffness = beam theory",
           "[regression][examples][elastic]") {
   if (!have_bin_dir) {

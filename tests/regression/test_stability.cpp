@@ -14,13 +14,13 @@ using Catch::Matchers::Contains;
 
 namespace {
 using Elastic = ParallelBond<double, NeverBreak<double>>;
-template <class S = double>
-using ElasticSim = Simulation<S, LinearContact<S>, ParallelBond<S, NeverBreak<S>>, CellList>;
+template <class S = double, class State = S>
+using ElasticSim = Simulation<S, LinearContact<S>, ParallelBond<S, NeverBreak<S>, State>, CellList>;
 
 /// A bonded 3 x 3 x 3 block (never breaks) with random velocities of about v0 on every sphere:
 /// every mode of the lattice is excited.
-template <class S = double>
-ElasticSim<S> vibrating_block(double v0 = 0.05) {
+template <class S = double, class State = S>
+ElasticSim<S, State> vibrating_block(double v0 = 0.05) {
   const auto pk = pack::box<S>({{0, 0, 0}, {0.15, 0.15, 0.15}, 0.05});
   ParticleStore<S> ps;
   ps.append(pk.positions, pk.radii, S(920));
@@ -29,8 +29,8 @@ ElasticSim<S> vibrating_block(double v0 = 0.05) {
     for (int k = 0; k < 3; ++k) ps.v(k, i) = static_cast<S>(v0 * rng.uniform(-1, 1));
   // soft contacts (bonded neighbours do not see them): the bonds set the limit
   typename LinearContact<S>::params cp{S(1e5), S(4e4), S(0.3), S(1)};
-  ElasticSim<S> sim(std::move(ps), LinearContact<S>(cp),
-                    ParallelBond<S, NeverBreak<S>>(ParallelBondParams{}, {}));
+  ElasticSim<S, State> sim(std::move(ps), LinearContact<S>(cp),
+                           ParallelBond<S, NeverBreak<S>, State>(ParallelBondParams{}, {}));
   sim.bond_touching();
   sim.options().track_energy = true;
   return sim;
@@ -383,4 +383,45 @@ TEST_CASE("stability: a float build of the same scene reports its drift against 
   CHECK(rk < 0.2);
   CHECK(rf < 0.2);
   CHECK(pf.x.allFinite());
+}
+
+TEST_CASE("stability: mixed precision (float bond loads, double positions) tracks double",
+          "[regression][stability][float]") {
+  // the float build's scene (above), with only the bonds' loads and normals stored in float
+  auto d = vibrating_block<double>();
+  auto m = vibrating_block<double, float>();
+  const double dt = 0.5 * d.timestep_limit().dt_crit;
+  const int steps = 5000;
+  const Mat3X<double> x0 = d.particles().x;
+  d.run(steps, dt);
+  m.run(steps, dt);
+  const auto& pd = d.particles();
+  const auto& pm = m.particles();
+  double dx = 0, u = 0;
+  for (index_t i = 0; i < pd.size(); ++i) {
+    dx = std::max(dx, (pd.x.col(i) - pm.x.col(i)).norm());
+    u = std::max(u, (pd.x.col(i) - x0.col(i)).norm());
+  }
+  double fnd = 0, dfn = 0, dfs = 0, fsd = 0;
+  for (index_t k = 0; k < d.bonds().size(); ++k) {
+    fnd = std::max(fnd, std::abs(d.bonds().fn[k]));
+    fsd = std::max(fsd, d.bonds().fs.col(k).norm());
+    dfn = std::max(dfn, std::abs(d.bonds().fn[k] - static_cast<double>(m.bonds().fn[k])));
+    dfs = std::max(dfs, (d.bonds().fs.col(k) - m.bonds().fs.col(k).cast<double>()).norm());
+  }
+  const double ed = d.energy().total(), em = m.energy().total();
+  const double rx = dx / u, rn = dfn / fnd, rs = dfs / fsd, re = std::abs(em - ed) / ed;
+  WARN("mixed vs double after " << steps << " steps: max position difference " << rx
+                                << " of the largest displacement, max |dF_n| " << rn
+                                << ", max |dF_s| " << rs << " (of the largest), total energy "
+                                << re);
+  // positions stay double, F_n is total (from the double positions), so the only rounding is
+  // the stored loads' own, 2^-24 = 6e-8 relative per step; carried incrementally it
+  // random-walks to ~sqrt(5000) * 6e-8 = 4e-6 of the loads and of the motion they drive. The
+  // bounds allow 25x that (a lattice that amplified the rounding would exceed them at once;
+  // the float build, above, is off by ~10 %)
+  CHECK(rx < 1e-4);
+  CHECK(rn < 1e-4);
+  CHECK(rs < 1e-4);
+  CHECK(re < 1e-4);
 }

@@ -150,8 +150,9 @@ struct BondBatch {
   alignas(64) S fn[N];
   alignas(64) S Fx[N], Fy[N], Fz[N], tax[N], tay[N], taz[N], tbx[N], tby[N], tbz[N];
   alignas(64) S sig_n[N], sig_b[N], tau_s[N], tau_t[N], comp[N];
-  // scratch: the bond length and the squared norms of the shear force and bending moment
-  alignas(64) S len[N], fs2[N], mb2[N];
+  // scratch: the bond length, the squared norms of the shear force and bending moment, and of
+  // the previous normal (when it is renormalised)
+  alignas(64) S len[N], fs2[N], mb2[N], np2[N];
 };
 
 namespace detail {
@@ -167,11 +168,25 @@ ICEDEM_INLINE void sqrt_in_place(S* v, int count) {
 /// parallel_bond_update and bond_stress for `count` bonds of a batch, operation for operation
 /// the same arithmetic as the one-bond functions (bitwise the same results when the compiler
 /// contracts neither into fused multiply-adds; tests/unit/test_bond.cpp), without branches: the
-/// 180-degree guard of the frame turn is a select.
+/// 180-degree guard of the frame turn is a select. renormalise_prev: first scale the previous
+/// normals to unit length (a normal stored in a narrower type is off by up to its rounding, and
+/// the exact frame turn would scale the carried vectors by that every step).
 template <class S, int N>
 ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S dt, S beta,
-                                              bool tensile_uses_abs_normal) {
+                                              bool tensile_uses_abs_normal,
+                                              bool renormalise_prev = false) {
   const S cpi = S(pi);
+  if (renormalise_prev) {
+    ICEDEM_SIMD
+    for (int j = 0; j < count; ++j)
+      B.np2[j] = B.nx[j] * B.nx[j] + B.ny[j] * B.ny[j] + B.nz[j] * B.nz[j];
+    detail::sqrt_in_place(B.np2, count);
+    ICEDEM_SIMD
+    for (int j = 0; j < count; ++j) {
+      const S ip = S(1) / B.np2[j];
+      B.nx[j] *= ip, B.ny[j] *= ip, B.nz[j] *= ip;
+    }
+  }
   ICEDEM_SIMD
   for (int j = 0; j < count; ++j)
     B.len[j] = B.dx[j] * B.dx[j] + B.dy[j] * B.dy[j] + B.dz[j] * B.dz[j];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "../core/dispatch.hpp"
 #include "../core/error.hpp"
@@ -20,14 +21,20 @@
 namespace icedem {
 
 /// Parallel bond model with a breakage criterion (MohrCoulomb, TensionShear or NeverBreak).
-template <class S = double, class Breakage = MohrCoulomb<S>>
+/// State: the type its loads and last normal are kept in between steps (S; or float beside a
+/// double S, mixed precision: every update computes in S from the stored values, then rounds
+/// the new loads to State; docs/performance.md measures what that costs in accuracy).
+template <class S = double, class Breakage = MohrCoulomb<S>, class State = S>
 struct ParallelBond {
   static_assert(BreakagePolicy<Breakage, S>,
                 "ParallelBond: the breakage criterion needs `BreakCheck<S> check(const "
                 "BondStress<S>&, S scale_n, S scale_s) const` and `static constexpr bool "
                 "can_break` (bond/breakage.hpp)");
   using breakage_type = Breakage;
-  using store_type = BondStore<S>;
+  using store_type = BondStore<S, State>;
+  using state_scalar = State;
+  /// Whether the state is narrower than S (the stored normal is then renormalised on reading).
+  static constexpr bool mixed = !std::is_same_v<State, S>;
   static constexpr bool has_bonds = true;
   static constexpr bool can_break = Breakage::can_break;
   /// Bonds per vectorised batch (its buffers fit in L1).
@@ -67,7 +74,7 @@ struct ParallelBond {
     st.mt[k] = 0;
     st.fs.col(k).setZero();
     st.mb.col(k).setZero();
-    st.n_prev.col(k) = d / L;
+    st.n_prev.col(k) = (d / L).template cast<State>();
     st.intact[static_cast<std::size_t>(k)] = 1;
   }
 
@@ -124,11 +131,11 @@ struct ParallelBond {
     const S* const R = ps.radius.data();
     S* const F = ps.f.data();
     S* const T = ps.torque.data();
-    S* const FN = st.fn.data();
-    S* const MT = st.mt.data();
-    S* const FS = st.fs.data();
-    S* const MB = st.mb.data();
-    S* const NP = st.n_prev.data();
+    State* const FN = st.fn.data();
+    State* const MT = st.mt.data();
+    State* const FS = st.fs.data();
+    State* const MB = st.mb.data();
+    State* const NP = st.n_prev.data();
     const S* const L0 = st.L0.data();
     // the section: per bond, or one for all (a monodisperse packing: three streams less)
     const bool own = st.per_bond_section();
@@ -173,40 +180,43 @@ struct ParallelBond {
         ICEDEM_SIMD
         for (int j = 0; j < nb; ++j) {
           const auto ju = static_cast<std::size_t>(j), j3 = 3 * ju;
-          B.L0[j] = L0[o + ju], B.mt[j] = MT[o + ju];
-          B.fsx[j] = FS[o3 + j3], B.fsy[j] = FS[o3 + j3 + 1], B.fsz[j] = FS[o3 + j3 + 2];
-          B.mbx[j] = MB[o3 + j3], B.mby[j] = MB[o3 + j3 + 1], B.mbz[j] = MB[o3 + j3 + 2];
-          B.nx[j] = NP[o3 + j3], B.ny[j] = NP[o3 + j3 + 1], B.nz[j] = NP[o3 + j3 + 2];
+          B.L0[j] = L0[o + ju], B.mt[j] = S(MT[o + ju]);
+          B.fsx[j] = S(FS[o3 + j3]), B.fsy[j] = S(FS[o3 + j3 + 1]), B.fsz[j] = S(FS[o3 + j3 + 2]);
+          B.mbx[j] = S(MB[o3 + j3]), B.mby[j] = S(MB[o3 + j3 + 1]), B.mbz[j] = S(MB[o3 + j3 + 2]);
+          B.nx[j] = S(NP[o3 + j3]), B.ny[j] = S(NP[o3 + j3 + 1]), B.nz[j] = S(NP[o3 + j3 + 2]);
         }
       } else {
         for (int j = 0; j < nb; ++j) {
           const auto ku = static_cast<std::size_t>(idx[j]), k3 = 3 * ku;
-          B.L0[j] = L0[ku], B.mt[j] = MT[ku];
+          B.L0[j] = L0[ku], B.mt[j] = S(MT[ku]);
           if (own) B.rbar[j] = RB[ku], B.knbar[j] = KN[ku], B.ksbar[j] = KS[ku];
-          B.fsx[j] = FS[k3], B.fsy[j] = FS[k3 + 1], B.fsz[j] = FS[k3 + 2];
-          B.mbx[j] = MB[k3], B.mby[j] = MB[k3 + 1], B.mbz[j] = MB[k3 + 2];
-          B.nx[j] = NP[k3], B.ny[j] = NP[k3 + 1], B.nz[j] = NP[k3 + 2];
+          B.fsx[j] = S(FS[k3]), B.fsy[j] = S(FS[k3 + 1]), B.fsz[j] = S(FS[k3 + 2]);
+          B.mbx[j] = S(MB[k3]), B.mby[j] = S(MB[k3 + 1]), B.mbz[j] = S(MB[k3 + 2]);
+          B.nx[j] = S(NP[k3]), B.ny[j] = S(NP[k3 + 1]), B.nz[j] = S(NP[k3 + 2]);
         }
       }
-      parallel_bond_update_batch(B, nb, dt, beta, absn);
+      parallel_bond_update_batch(B, nb, dt, beta, absn, mixed);
       // bond state back, the same way
       if (run) {
         const auto o = static_cast<std::size_t>(kb), o3 = 3 * o;
         ICEDEM_SIMD
         for (int j = 0; j < nb; ++j) {
           const auto ju = static_cast<std::size_t>(j), j3 = 3 * ju;
-          FN[o + ju] = B.fn[j], MT[o + ju] = B.mt[j];
-          FS[o3 + j3] = B.fsx[j], FS[o3 + j3 + 1] = B.fsy[j], FS[o3 + j3 + 2] = B.fsz[j];
-          MB[o3 + j3] = B.mbx[j], MB[o3 + j3 + 1] = B.mby[j], MB[o3 + j3 + 2] = B.mbz[j];
-          NP[o3 + j3] = B.nx[j], NP[o3 + j3 + 1] = B.ny[j], NP[o3 + j3 + 2] = B.nz[j];
+          FN[o + ju] = State(B.fn[j]), MT[o + ju] = State(B.mt[j]);
+          FS[o3 + j3] = State(B.fsx[j]), FS[o3 + j3 + 1] = State(B.fsy[j]);
+          FS[o3 + j3 + 2] = State(B.fsz[j]);
+          MB[o3 + j3] = State(B.mbx[j]), MB[o3 + j3 + 1] = State(B.mby[j]);
+          MB[o3 + j3 + 2] = State(B.mbz[j]);
+          NP[o3 + j3] = State(B.nx[j]), NP[o3 + j3 + 1] = State(B.ny[j]);
+          NP[o3 + j3 + 2] = State(B.nz[j]);
         }
       } else {
         for (int j = 0; j < nb; ++j) {
           const auto ku = static_cast<std::size_t>(idx[j]), k3 = 3 * ku;
-          FN[ku] = B.fn[j], MT[ku] = B.mt[j];
-          FS[k3] = B.fsx[j], FS[k3 + 1] = B.fsy[j], FS[k3 + 2] = B.fsz[j];
-          MB[k3] = B.mbx[j], MB[k3 + 1] = B.mby[j], MB[k3 + 2] = B.mbz[j];
-          NP[k3] = B.nx[j], NP[k3 + 1] = B.ny[j], NP[k3 + 2] = B.nz[j];
+          FN[ku] = State(B.fn[j]), MT[ku] = State(B.mt[j]);
+          FS[k3] = State(B.fsx[j]), FS[k3 + 1] = State(B.fsy[j]), FS[k3 + 2] = State(B.fsz[j]);
+          MB[k3] = State(B.mbx[j]), MB[k3 + 1] = State(B.mby[j]), MB[k3 + 2] = State(B.mbz[j]);
+          NP[k3] = State(B.nx[j]), NP[k3 + 1] = State(B.ny[j]), NP[k3 + 2] = State(B.nz[j]);
         }
       }
       // loads onto the particles, and the criterion, bond by bond
@@ -260,8 +270,8 @@ struct ParallelBond {
     const Vec3<S> n = d / L;
     const Vec3<S> ca = (ps.radius[a] + S(0.5) * (L - ps.radius[a] - ps.radius[b])) * n;
     const Vec3<S> cb = ca - d;
-    const Vec3<S> fb = -st.fn[k] * n + Vec3<S>(st.fs.col(k));
-    const Vec3<S> m = st.mt[k] * n + Vec3<S>(st.mb.col(k));
+    const Vec3<S> fb = -S(st.fn[k]) * n + Vec3<S>(st.fs.col(k).template cast<S>());
+    const Vec3<S> m = S(st.mt[k]) * n + Vec3<S>(st.mb.col(k).template cast<S>());
     ps.f.col(a) += fb;  // the update added -fb to a, +fb to b
     ps.f.col(b) -= fb;
     const Vec3<S> ta = -m - ca.cross(fb), tb = m + cb.cross(fb);
@@ -305,5 +315,6 @@ inline MatchedStiffness bond_matched_contact(const ParallelBondParams& bp, doubl
 
 static_assert(BondModel<ParallelBond<double>, double>);
 static_assert(BondModel<ParallelBond<float, TensionShear<float>>, float>);
+static_assert(BondModel<ParallelBond<double, MohrCoulomb<double>, float>, double>);
 
 }  // namespace icedem

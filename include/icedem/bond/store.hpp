@@ -1,7 +1,9 @@
 #pragma once
 // BondStore: the per-bond state of the parallel bond, structure of arrays aligned with the bond
 // list. Its field list (core/fields.hpp) serves resize, the state hash, the checkpoint and the
-// memory report alike.
+// memory report alike. The loads and the last normal may be kept in a narrower type T than the
+// simulation's scalar S (mixed precision: float loads beside double positions, 44 B per bond
+// less); the reference length, the section and the strength scales stay in S.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,19 +17,22 @@
 namespace icedem {
 
 /// Structure-of-arrays state of all parallel bonds. The bond list itself (a, b, intact) is what
-/// every bond model's store has (bond/concept.hpp); the rest is this model's.
-template <class S>
+/// every bond model's store has (bond/concept.hpp); the rest is this model's. T: the type of the
+/// loads and the last normal (S, or float beside a double S).
+template <class S, class T = S>
 struct BondStore {
+  static_assert(sizeof(T) <= sizeof(S), "BondStore: the bond state type is not wider than S");
+  using state_scalar = T;
   std::vector<index_t> a, b;  ///< particle indices (a < b)
   ArrayX<S> L0;               ///< length at bonding
   /// Bond radius and per-area stiffnesses, per bond; empty while every bond has the same ones
   /// (a monodisperse packing), which `shared` then holds: 24 B per bond less.
   ArrayX<S> rbar, knbar, ksbar;
   std::array<S, 3> shared{};         ///< rbar, knbar, ksbar of every bond while those are empty
-  Mat3X<S> n_prev;                   ///< unit normal of the last update
-  ArrayX<S> fn;                      ///< normal force (tension > 0) [N]
-  Mat3X<S> fs, mb;                   ///< shear force [N], bending moment [N m]
-  ArrayX<S> mt;                      ///< twisting moment [N m]
+  Mat3X<T> n_prev;                   ///< unit normal of the last update
+  ArrayX<T> fn;                      ///< normal force (tension > 0) [N]
+  Mat3X<T> fs, mb;                   ///< shear force [N], bending moment [N m]
+  ArrayX<T> mt;                      ///< twisting moment [N m]
   std::vector<std::uint8_t> intact;  ///< 1 while the bond holds
   ArrayX<S> scale_n, scale_s;        ///< strength scales (empty: all 1)
 
@@ -61,7 +66,10 @@ struct BondStore {
   [[nodiscard]] index_t count_intact() const {
     return static_cast<index_t>(std::count(intact.begin(), intact.end(), std::uint8_t{1}));
   }
-  [[nodiscard]] BondLoads<S> loads(index_t k) const { return {fn[k], fs.col(k), mt[k], mb.col(k)}; }
+  [[nodiscard]] BondLoads<S> loads(index_t k) const {
+    return {static_cast<S>(fn[k]), fs.col(k).template cast<S>(), static_cast<S>(mt[k]),
+            mb.col(k).template cast<S>()};
+  }
   [[nodiscard]] std::size_t bytes() const noexcept { return field::bytes(*this) + sizeof(shared); }
 
   /// The field list. The state hash mixes fn, fs, mb, mt and intact in this order.

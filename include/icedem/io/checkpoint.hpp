@@ -40,7 +40,10 @@ inline constexpr char magic[8] = {'I', 'C', 'E', 'D', 'E', 'M', 'C', 'K'};
 /// 5: the neighbour list leaves out the pairs an intact bond joins, so a broken pair may have no
 /// entry: its history follows the entries' histories, and its entry names that column. Files of
 /// versions 3 and 4 are read as they are (every broken pair has an entry there).
-inline constexpr std::uint32_t format_version = 5;
+/// 6: the BOND section says the size of the scalar the bond state is kept in (after the bond
+/// count): a mixed-precision bond keeps its loads in float beside a double simulation. Files of
+/// versions 3 to 5 hold the simulation's scalar there.
+inline constexpr std::uint32_t format_version = 6;
 inline constexpr std::uint32_t oldest_format_version = 3;
 inline constexpr std::uint32_t endian_marker = 0x01020304u;
 inline constexpr std::size_t header_bytes = 32;

@@ -72,12 +72,13 @@ struct LabMaterial {
   }
 };
 
-/// The lab specimen's policies in scalar S (float measures what single precision costs).
-template <class S>
-using LabBond = ParallelBond<S, MohrCoulomb<S>>;
-template <class S>
-using LabSim = Simulation<S, LinearContact<S>, LabBond<S>, CellList, NoBodyForce<S>, LocalDamping,
-                          VelocityVerlet>;
+/// The lab specimen's policies in scalar S (float measures what single precision costs), the
+/// bonds' loads kept in State (float beside a double S: mixed precision).
+template <class S, class State = S>
+using LabBond = ParallelBond<S, MohrCoulomb<S>, State>;
+template <class S, class State = S>
+using LabSim = Simulation<S, LinearContact<S>, LabBond<S, State>, CellList, NoBodyForce<S>,
+                          LocalDamping, VelocityVerlet>;
 
 /// Linear contact law in scalar S with the lab's stiffness and the given friction.
 template <class S = double>
@@ -107,8 +108,8 @@ inline pack::Packing<double> lab_packing(const LabMaterial& m, const Vec3<double
 /// The simulation over the given spheres, every lattice neighbour bonded (scalar S: the packing
 /// is generated in double and rounded once). InputError when the specimen holds fewer than two
 /// spheres or no touching pair.
-template <class S = double>
-LabSim<S> make_lab_simulation(const LabMaterial& m, const pack::Packing<double>& pk) {
+template <class S = double, class State = S>
+LabSim<S, State> make_lab_simulation(const LabMaterial& m, const pack::Packing<double>& pk) {
   if (pk.size() < 2)
     throw InputError(
         "the specimen holds fewer than 2 particles: enlarge it or reduce the particle diameter");
@@ -129,9 +130,10 @@ LabSim<S> make_lab_simulation(const LabMaterial& m, const pack::Packing<double>&
   mc.friction = static_cast<S>(m.bond_friction);
   if (m.unbreakable)  // a finite stress never exceeds it: no bond breaks, nothing is clamped
     mc.tensile_strength = mc.shear_strength = std::numeric_limits<S>::max();
-  LabSim<S> sim(std::move(ps), lab_contact<S>(m, m.friction),
-                LabBond<S>(m.bond_params(), MohrCoulomb<S>(mc)), CellList{}, NoBodyForce<S>{},
-                LocalDamping(m.damping), VelocityVerlet{}, SimulationOptions{});
+  LabSim<S, State> sim(std::move(ps), lab_contact<S>(m, m.friction),
+                       LabBond<S, State>(m.bond_params(), MohrCoulomb<S>(mc)), CellList{},
+                       NoBodyForce<S>{}, LocalDamping(m.damping), VelocityVerlet{},
+                       SimulationOptions{});
   if (sim.bond_touching() == 0)
     throw InputError("the packing has no touching pairs: no bonds (check the packing and jitter)");
   return sim;

@@ -8,7 +8,8 @@
 //   (pushed at v, free to heave and pitch: the far ice field);
 // - IceSim / make_ice_sim(): the simulation (ParallelBond + MohrCoulomb, LinearContact, CellList,
 //   CellWater, VelocityVerlet) with every touching pair bonded; with_damping() picks the null
-//   damping policy unless local damping is asked for;
+//   damping policy unless local damping is asked for, with_bond_state() the bonds' load type
+//   (double, or float: mixed precision);
 // - ConeGeometry: an upward-breaking cone and the radius a floating sheet meets;
 // - settled_time(), iso_numbers(): when a structure's statistics start, and ISO 19906 for the
 //   same inputs;
@@ -21,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "../analysis/ice_load.hpp"
@@ -64,8 +66,9 @@ struct LevelIce {
   MohrCoulomb<double>::params mc{};
   LinearContact<double>::params ice_ice{}, ice_steel{};  ///< sphere-sphere, sphere-structure
   WaterParams<double> wp;                                ///< water (density, drag, current)
-  double damping = 0;    ///< Cundall local damping alpha (0: the null policy)
-  SimulationOptions so;  ///< numerics (skin, energy ledger, guard's coordination)
+  double damping = 0;            ///< Cundall local damping alpha (0: the null policy)
+  bool mixed_precision = false;  ///< bond loads kept in float between steps (IceSim<D, float>)
+  SimulationOptions so;          ///< numerics (skin, energy ledger, guard's coordination)
   /// The widest radius of a cone the sheet meets.
   [[nodiscard]] double contact_radius(const ConeGeometry& c) const {
     return c.contact_radius(h, rho_i, rho_w);
@@ -82,10 +85,12 @@ struct LevelIce {
   }
 };
 
-using IceBond = ParallelBond<double, MohrCoulomb<double>>;
-template <class Damping>
-using IceSim = Simulation<double, LinearContact<double>, IceBond, CellList, CellWater<double>,
-                          Damping, VelocityVerlet>;
+template <class State = double>
+using IceBondOf = ParallelBond<double, MohrCoulomb<double>, State>;
+using IceBond = IceBondOf<double>;
+template <class Damping, class State = double>
+using IceSim = Simulation<double, LinearContact<double>, IceBondOf<State>, CellList,
+                          CellWater<double>, Damping, VelocityVerlet>;
 
 /// The sheet: level ice of length x width, its downstream edge at x_front, centred on y_centre,
 /// each sphere with its cell's mass (LevelIce::cell()), in floating equilibrium (bisection on
@@ -150,12 +155,14 @@ inline ContactTimes contact_times(const LevelIce& s) {
 }
 
 /// The simulation of a sheet (every touching pair bonded); add the structures to it.
-template <class Damping>
-std::unique_ptr<IceSim<Damping>> make_ice_sim(const LevelIce& s, ParticleStore<double> ps,
-                                              Damping damping) {
-  auto sim = std::make_unique<IceSim<Damping>>(std::move(ps), LinearContact<double>(s.ice_ice),
-                                               IceBond(s.bp, MohrCoulomb<double>(s.mc)), CellList{},
-                                               s.water(), damping, VelocityVerlet{}, s.so);
+/// State: the type the bonds keep their loads in (double, or float: mixed precision).
+template <class Damping, class State = double>
+std::unique_ptr<IceSim<Damping, State>> make_ice_sim(const LevelIce& s, ParticleStore<double> ps,
+                                                     Damping damping) {
+  auto sim = std::make_unique<IceSim<Damping, State>>(
+      std::move(ps), LinearContact<double>(s.ice_ice),
+      IceBondOf<State>(s.bp, MohrCoulomb<double>(s.mc)), CellList{}, s.water(), damping,
+      VelocityVerlet{}, s.so);
   sim->bond_touching();
   return sim;
 }
@@ -166,6 +173,20 @@ template <class F>
 auto with_damping(double alpha, F&& f) {
   if (alpha > 0) return f(LocalDamping(alpha));
   return f(NoDamping{});
+}
+/// Calls f(std::type_identity<float>{}) when the bonds keep their loads in float (mixed
+/// precision), f(std::type_identity<double>{}) otherwise.
+template <class F>
+auto with_bond_state(bool mixed, F&& f) {
+  if (mixed) return f(std::type_identity<float>{});
+  return f(std::type_identity<double>{});
+}
+/// Calls f(damping, state) with the scene's damping policy and bond-state tag (both above).
+template <class F>
+auto with_ice_policies(const LevelIce& s, F&& f) {
+  return with_bond_state(s.mixed_precision, [&](auto state) {
+    return with_damping(s.damping, [&](auto damping) { return f(damping, state); });
+  });
 }
 
 /// When a structure's statistics start: the sheet edge reaches it (gap / v after the start,

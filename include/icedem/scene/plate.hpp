@@ -55,11 +55,11 @@ struct Spec {
   [[nodiscard]] bool in_strip(long iy) const { return iy >= ny / 2 - 5 && iy <= ny / 2 + 4; }
 };
 
-/// The policies of the plate, in scalar S. Damping and body force are the caller's (the
-/// null-policy comparison of bench_step: NoDamping against LocalDamping(0), NoBodyForce against
-/// zero gravity).
-template <class S, class Damping = LocalDamping, class Body = NoBodyForce<S>>
-using PlateSimulationOf = Simulation<S, LinearContact<S>, ParallelBond<S, TensionShear<S>>,
+/// The policies of the plate, in scalar S, the bond loads kept in State (float beside a double
+/// S: mixed precision). Damping and body force are the caller's (the null-policy comparison of
+/// bench_step: NoDamping against LocalDamping(0), NoBodyForce against zero gravity).
+template <class S, class Damping = LocalDamping, class Body = NoBodyForce<S>, class State = S>
+using PlateSimulationOf = Simulation<S, LinearContact<S>, ParallelBond<S, TensionShear<S>, State>,
                                      CellList, Body, Damping, VelocityVerlet>;
 template <class Damping = LocalDamping, class Body = NoBodyForce<double>>
 using PlateSimulation = PlateSimulationOf<double, Damping, Body>;
@@ -89,8 +89,8 @@ ParticleStore<S> particles(const Spec& s) {
   return p;
 }
 
-template <class S = double>
-ParallelBond<S, TensionShear<S>> bond_policy(const Spec& s) {
+template <class S = double, class State = S>
+ParallelBond<S, TensionShear<S>, State> bond_policy(const Spec& s) {
   const double area = pi * s.radius() * s.radius();
   ParallelBondParams bp;
   bp.kn_per_area = s.bond_kn / area;
@@ -115,12 +115,12 @@ LinearContact<S> contact_law(const Spec& s) {
 /// Builds the plate in scalar S with the given damping policy and bonds every touching pair.
 /// The returned simulation has taken no step yet (the first step also builds the broadphase and
 /// checks dt).
-template <class S, class Damping, class Body = NoBodyForce<S>>
-PlateSimulationOf<S, Damping, Body> make_of(const Spec& s, Damping damping, Body body = {},
-                                            SimulationOptions opt = {}) {
-  PlateSimulationOf<S, Damping, Body> sim(particles<S>(s), contact_law<S>(s), bond_policy<S>(s),
-                                          CellList{}, std::move(body), damping, VelocityVerlet{},
-                                          opt);
+template <class S, class Damping, class Body = NoBodyForce<S>, class State = S>
+PlateSimulationOf<S, Damping, Body, State> make_of(const Spec& s, Damping damping, Body body = {},
+                                                   SimulationOptions opt = {}) {
+  PlateSimulationOf<S, Damping, Body, State> sim(particles<S>(s), contact_law<S>(s),
+                                                 bond_policy<S, State>(s), CellList{},
+                                                 std::move(body), damping, VelocityVerlet{}, opt);
   sim.bond_touching();
   return sim;
 }
@@ -131,9 +131,11 @@ PlateSimulation<Damping, Body> make(const Spec& s, Damping damping, Body body = 
 }
 
 /// The standard plate: Cundall local damping spec.damping.
-template <class S = double>
-PlateSimulationOf<S, LocalDamping> make_standard(const Spec& s, SimulationOptions opt = {}) {
-  return make_of<S>(s, LocalDamping(s.damping), NoBodyForce<S>{}, opt);
+template <class S = double, class State = S>
+PlateSimulationOf<S, LocalDamping, NoBodyForce<S>, State> make_standard(
+    const Spec& s, SimulationOptions opt = {}) {
+  return make_of<S, LocalDamping, NoBodyForce<S>, State>(s, LocalDamping(s.damping),
+                                                         NoBodyForce<S>{}, opt);
 }
 inline PlateSimulation<LocalDamping> make(const Spec& s, SimulationOptions opt = {}) {
   return make_standard<double>(s, opt);

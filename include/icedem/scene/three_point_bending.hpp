@@ -34,13 +34,13 @@ struct BendingSpec {
   double poisson_ratio = 0.3;  ///< nu of the Timoshenko shear correction (an assumption)
 };
 
-template <class S>
+template <class S, class State = S>
 class ThreePointBending {
  public:
   /// Builds the beam, the rollers and the gauges; InputError for a beam that does not reach
   /// past its supports.
   ThreePointBending(const LabMaterial& m, const BendingSpec& b)
-      : spec_(b), sim_(make_lab_simulation<S>(m, beam(m, b))) {
+      : spec_(b), sim_(make_lab_simulation<S, State>(m, beam(m, b))) {
     const double L = b.span, d = m.diameter;
     ex_ = extents(sim_.particles());
     if (!(ex_.hi.x() >= 0.5 * L + 0.25 * d && -ex_.lo.x() >= 0.5 * L + 0.25 * d))
@@ -96,8 +96,8 @@ class ThreePointBending {
     }
   }
 
-  [[nodiscard]] LabSim<S>& sim() { return sim_; }
-  [[nodiscard]] const LabSim<S>& sim() const { return sim_; }
+  [[nodiscard]] LabSim<S, State>& sim() { return sim_; }
+  [[nodiscard]] const LabSim<S, State>& sim() const { return sim_; }
   [[nodiscard]] const Extents& extents_m() const { return ex_; }
   [[nodiscard]] double width() const { return ex_.size().y(); }
   [[nodiscard]] double depth() const { return ex_.size().z(); }
@@ -208,7 +208,7 @@ class ThreePointBending {
   }
 
   BendingSpec spec_;
-  LabSim<S> sim_;
+  LabSim<S, State> sim_;
   Extents ex_;
   std::size_t il_ = 0, ir_ = 0, ip_ = 0;
   std::vector<index_t> gmid_, gsup_;

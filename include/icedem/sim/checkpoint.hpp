@@ -68,6 +68,7 @@ struct CheckpointIO {
 
     w.begin("BOND");
     w.value(static_cast<std::uint64_t>(s.bonds_.store.size()));
+    w.value(bond_state_bytes<Sim>());  // version 6
     io::ckpt::write_fields(w, s.bonds_.store);
     if constexpr (requires { s.bonds_.store.shared; })  // version 5: a section shared by all
       w.array(s.bonds_.store.shared.data(), s.bonds_.store.shared.size());
@@ -278,6 +279,16 @@ struct CheckpointIO {
     return np;
   }
 
+  /// The size of the scalar the bond store keeps its state in (a mixed-precision bond: float
+  /// beside a double simulation), the simulation's scalar size for a store that says none.
+  template <class Sim>
+  static std::uint32_t bond_state_bytes() {
+    using St = typename Sim::bond_type::store_type;
+    if constexpr (requires { typename St::state_scalar; })
+      return static_cast<std::uint32_t>(sizeof(typename St::state_scalar));
+    else
+      return static_cast<std::uint32_t>(sizeof(typename Sim::scalar));
+  }
   template <class Sim>
   static typename Sim::bond_type::store_type read_bonds(io::ckpt::Reader& rd, std::size_t n) {
     io::ckpt::Section bsec = rd.next("BOND");
@@ -285,6 +296,17 @@ struct CheckpointIO {
     const auto mm = bsec.value<std::uint64_t>("bond count");
     if (mm > max_index)
       bsec.fail("bond count", "at most " + std::to_string(max_index), std::to_string(mm));
+    // versions 3 to 5: the bond state in the simulation's scalar
+    const std::uint32_t sb = rd.version() >= 6
+                                 ? bsec.value<std::uint32_t>("bond state scalar size")
+                                 : static_cast<std::uint32_t>(sizeof(typename Sim::scalar));
+    if (sb != bond_state_bytes<Sim>()) {
+      auto name = [](std::uint32_t b) {
+        return std::to_string(b) + " bytes (" + (b == 4 ? "float" : b == 8 ? "double" : "?") + ")";
+      };
+      bsec.fail("bond state scalar size", name(bond_state_bytes<Sim>()),
+                name(sb) + ": a checkpoint restarts with the bond precision it was written with");
+    }
     if constexpr (Sim::bonded) {
       io::ckpt::read_fields(bsec, nb, static_cast<std::size_t>(mm));
       if constexpr (requires { nb.shared; })  // versions 3 and 4: every bond has its own

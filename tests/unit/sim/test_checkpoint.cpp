@@ -39,10 +39,10 @@ S impact_dt() {
   return static_cast<S>(0.5 * s.timestep_limit().dt_crit);
 }
 
-template <class S, class I>
+template <class S, class I, class State = S>
 void check_restart(const std::vector<std::int64_t>& stops, std::int64_t total) {
   const S dt = impact_dt<S, I>();
-  auto straight = scenes::crushed_block<S, I>();
+  auto straight = scenes::crushed_block<S, I, NoBodyForce<S>, State>();
   straight.options().track_energy = true;
   straight.run(total, dt);
   // the scene really breaks bonds and has frictional contacts at the end
@@ -50,7 +50,7 @@ void check_restart(const std::vector<std::int64_t>& stops, std::int64_t total) {
   REQUIRE(straight.active_contacts() > 5);
   REQUIRE(straight.structure(0).contacts > 0);
 
-  auto sim = scenes::crushed_block<S, I>();
+  auto sim = scenes::crushed_block<S, I, NoBodyForce<S>, State>();
   sim.options().track_energy = true;
   std::int64_t done = 0;
   std::size_t cracks_at_first_stop = 0;
@@ -60,9 +60,13 @@ void check_restart(const std::vector<std::int64_t>& stops, std::int64_t total) {
     if (cracks_at_first_stop == 0) cracks_at_first_stop = sim.cracks().size();
     // one file per scalar and integrator: ctest -j runs the test cases as parallel processes
     const fs::path file = out_dir() / (std::string("restart_") + I::name + "_" +
-                                       (sizeof(S) == 4 ? "float" : "double") + ".ickp");
+                                       (sizeof(S) == 4       ? "float"
+                                        : sizeof(State) == 4 ? "mixed"
+                                                             : "double") +
+                                       ".ickp");
     sim.save_checkpoint(file);
-    auto fresh = scenes::crushed_block<S, I>();  // a new process would build the same scene
+    // a new process would build the same scene
+    auto fresh = scenes::crushed_block<S, I, NoBodyForce<S>, State>();
     fresh.options().track_energy = true;
     fresh.load_checkpoint(file);
     CHECK(fresh.state_hash() == sim.state_hash());
@@ -139,6 +143,26 @@ TEST_CASE("checkpoint: a restarted crush continues bitwise identically (leapfrog
           "[unit][checkpoint]") {
   check_restart<double, Leapfrog>({1, 300}, 500);  // step 1: the staggered start is behind us
   check_restart<float, VelocityVerlet>({300}, 500);
+}
+
+TEST_CASE("checkpoint: mixed precision (float bond loads) restarts bitwise, and only as itself",
+          "[unit][checkpoint]") {
+  check_restart<double, VelocityVerlet, float>({300, 420}, 500);
+  // the file says the bond state's scalar: a double file into a mixed simulation and back are
+  // refused with the sizes named (before, the float loads would have read the double bytes)
+  auto d = scenes::crushed_block<double>();
+  auto m = scenes::crushed_block<double, VelocityVerlet, NoBodyForce<double>, float>();
+  const double dt = impact_dt<double, VelocityVerlet>();
+  d.run(300, dt);
+  m.run(300, dt);
+  REQUIRE(m.cracks().size() > 0);
+  CHECK_THAT(load_error(m, d.checkpoint_bytes()),
+             Contains("bond state scalar size: expected 4 bytes (float), found 8 bytes (double)"));
+  CHECK_THAT(load_error(d, m.checkpoint_bytes()),
+             Contains("bond state scalar size: expected 8 bytes (double), found 4 bytes (float)"));
+  // the bond store is 44 B per bond smaller: n_prev, F_s, M_b (3 each), F_n, M_t in float
+  CHECK(d.bonds().bytes() - m.bonds().bytes() ==
+        static_cast<std::size_t>(d.bonds().size()) * 11 * 4);
 }
 
 TEST_CASE("checkpoint: a checkpoint before the first step restarts too", "[unit][checkpoint]") {
@@ -309,8 +333,9 @@ TEST_CASE("checkpoint: a version-3 file (no carried_in in the ledger) still rest
   bs.rbar.setConstant(bs.size(), bs.shared[0]);
   bs.knbar.setConstant(bs.size(), bs.shared[1]);
   bs.ksbar.setConstant(bs.size(), bs.shared[2]);
-  // the file rewritten as version 3 wrote it: the BOND section without the shared section
-  // (a u64 count, then 3 doubles, at its end), the META section ending with the ledger's eight
+  // the file rewritten as version 3 wrote it: the BOND section without the bond state's
+  // scalar size (a u32 after the bond count) and without the shared section (a u64 count, then
+  // 3 doubles, at its end), the META section ending with the ledger's eight
   // running sums (a u64 count, then the doubles), the header saying 3
   Layout l(sim.checkpoint_bytes());
   REQUIRE(l.secs[2].head == "BOND");
@@ -320,6 +345,10 @@ TEST_CASE("checkpoint: a version-3 file (no carried_in in the ledger) still rest
     std::memcpy(&c, bond.data() + bond.size() - 8 - 3 * 8, 8);
     REQUIRE(c == 3);
     bond.resize(bond.size() - 8 - 3 * 8);
+    std::uint32_t sb = 0;
+    std::memcpy(&sb, bond.data() + 8, 4);
+    REQUIRE(sb == 8);
+    bond.erase(8, 4);
   }
   REQUIRE(l.secs[0].head == "META");
   auto& meta = l.secs[0].payload;
