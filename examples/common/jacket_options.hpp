@@ -27,10 +27,12 @@ inline void add_jacket_options(Options& o) {
         within(0, 1e5));
   o.add("window", "3", "with --duration 0: time the last leg spends in the ice [s]",
         positive_up_to(1e5));
-  o.add("sheet-length", "0", "sheet length along the drift [m]; 0: v * duration + 1.5 D",
+  o.add("sheet-length", "0",
+        "sheet length along the drift [m]; 0: v * duration + 1.5 D (with --inflow: 2 L_c)",
         within(0, 1e4));
   o.add("sheet-width", "0",
-        "sheet width across the drift [m]; 0: the legs' lateral extent + D + 2 clearance",
+        "sheet width across the drift [m]; 0: the legs' lateral extent + D + 2 clearance (with "
+        "--inflow: at least their spread across the drift + 2 L_c)",
         within(0, 1e4));
   o.add("edge-clearance", "1",
         "with --sheet-width 0: clearance of the lateral edges from the outermost legs' "
@@ -62,6 +64,7 @@ struct Jacket {
   std::vector<scene::Leg> legs;
   std::size_t up = 0;  ///< the most upstream leg
   scene::JacketSheet sheet;
+  double outflow_x = 0, outflow_y = 0;  ///< --inflow: where the ice leaves (x, |y - y_centre|)
   std::string iso_from, iso_key;  ///< --isolated-from, and the key of this sheet's isolated run
   bool no_isolated = false;
 };
@@ -98,7 +101,14 @@ inline Jacket read_jacket(const Options& o, const IceScene& sc) {
   j.legs = scene::jacket_legs(layout, j.n, j.spacing, j.drift_angle_deg);
   j.up = scene::upstream_leg_index(j.legs, j.spacing);
   j.sheet = scene::jacket_sheet(j.legs, j.up, sc, sc.cone, sc.gap, window, clearance, sc.duration,
-                                sc.sheet_length, sc.sheet_width);
+                                sc.sheet_length, sc.sheet_width,
+                                sc.inflow ? 2 * sc.characteristic_length() : 0.0);
+  // --inflow: ice leaves downstream of the most downstream leg (as cone_ice's does past its
+  // cone) and off the sheet's lane
+  double x_last = j.legs[0].x;
+  for (const auto& l : j.legs) x_last = std::max(x_last, l.x);
+  j.outflow_x = x_last + sc.outflow_x();
+  j.outflow_y = sc.outflow_y(j.sheet.width);
   if (j.sheet.width < j.sheet.lateral_extent)
     throw UsageError("--sheet-width = " + o.str("sheet-width") +
                      ": narrower than the legs' lateral extent + D = " +

@@ -16,6 +16,8 @@
 // previous run's summary.json with --isolated-from; --no-isolated skips it).
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <icedem/scene/inflow.hpp>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -45,8 +47,6 @@ int main(int argc, char** argv) {
           "with --structure-frequency: deck (one mount carries every leg: the jacket's sway, two "
           "degrees of freedom) or legs (each leg on its own mount)");
     if (!o.parse(argc, argv)) return 0;
-    if (o.flag_value("inflow"))
-      throw cli::UsageError("--inflow: multi_leg has no open boundaries yet (cone_ice has)");
     auto sc = cli::read_ice_scene(o);
     const std::string mount_kind = o.str("structure-mount");
     if (mount_kind != "deck" && mount_kind != "legs")
@@ -76,6 +76,17 @@ int main(int argc, char** argv) {
       auto sim = scene::make_ice_sim(
           sc, scene::floating_sheet(sc, sheet.x_front, sheet.y_centre, Ls, W, &driven), damping);
       using Sim = std::decay_t<decltype(*sim)>;
+      // --inflow: level ice enters at the edge the sheet was built with (before any restart),
+      // ice leaves past the most downstream leg or off the sheet's lane; both between steps
+      auto open_boundaries = [&](Sim& s) -> std::function<void(Sim&)> {
+        if (!sc.inflow) return {};
+        return [in = scene::SheetInflow::of(s, sc.sheet.lattice, sc.d, sc.v),
+                out = scene::SheetOutflow{jk.outflow_x, sheet.y_centre, jk.outflow_y}](Sim& t) {
+          in.apply(t);
+          out.apply(t);
+        };
+      };
+      const auto between = open_boundaries(*sim);
       std::vector<std::size_t> ids;
       std::vector<fs::path> csvs;
       for (const auto& l : legs) {
@@ -136,7 +147,7 @@ int main(int argc, char** argv) {
               for (auto& r : resp) r->sample(s);
             progress(s);
           },
-          run, start > 0);
+          run, start > 0, between);
       for (auto& r : resp) r->close();
 
       // ---------------------------------------------------------------- the isolated cone
@@ -153,7 +164,8 @@ int main(int argc, char** argv) {
         scene::RunResult irun;
         scene::run_recorded(*isim, iplan.steps, iplan.dt.dt, iplan.every, irec,
                             static_cast<io::FrameSeries<Sim>*>(nullptr),
-                            cli::ice_progress<Sim>(sc, iplan, "isolated", c), irun);
+                            cli::ice_progress<Sim>(sc, iplan, "isolated", c), irun, false,
+                            open_boundaries(*isim));
         iso.t_from = scene::settled_time(sc, sc.gap);
         const auto st =
             load::analyse_breaking(irec.time(), irec.series(0).fx, iso.t_from, sc.h, sc.v);
@@ -196,11 +208,14 @@ int main(int argc, char** argv) {
                   ratio(loads.sum_mean_peak, niso * iso.mean_peak));
       j.set_or_na("total_mean_peak_over_isolated_sum", ratio(stot.mean_peak, niso * iso.mean_peak));
       j.set("jamming_prone_spacing", jk.spacing < 4 * D);  // IceFloe's flag: spacing < 4 D
-      j.set("energy_balance_error", run.energy_balance_error);
+      cli::put_energy(j, run.energy_end, run.energy_start, run.energy_balance_error);
       j.set("driven_particles", static_cast<long long>(driven));
       j.set("duration_s", T);
       j.set("sheet_length_m", Ls);
       j.set("sheet_width_m", W);
+      j.set("inflow", sc.inflow);
+      j.set_or_na("outflow_x_m", sc.inflow ? jk.outflow_x : NAN);
+      j.set_or_na("outflow_y_m", sc.inflow ? jk.outflow_y : NAN);
       j.set("current_m_s", sc.wp.current.x());
       cli::put_mount(j, sc);
       j.set("structure_mount", sc.compliant() ? mount_kind : std::string("rigid"));

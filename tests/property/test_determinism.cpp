@@ -39,8 +39,10 @@ std::uint64_t collapse_hash(int threads, int steps) {
 }
 }  // namespace
 
+// [heavy]: 33 s under the sanitizers; the threaded paths run there in test_restarts.cpp (every
+// program on 1 and 2 threads) and test_parallel.cpp
 TEST_CASE("granular collapse of 10 000 spheres: same hash for 1 and 2 threads and on repeat",
-          "[property][determinism]") {
+          "[property][determinism][heavy]") {
   const int steps = 300;
   const auto h1 = collapse_hash(1, steps);
   const auto h2 = collapse_hash(2, steps);

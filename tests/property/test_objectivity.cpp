@@ -69,8 +69,9 @@ Run spin(const Cluster& c, const Vec3<double>& axis, double w, const Vec3<double
 }
 }  // namespace
 
+// [heavy]: 34 s under the sanitizers for arithmetic the other bond tests run there too
 TEST_CASE("unloaded bonds stay unloaded under 10 rigid revolutions (axis z and a skew axis)",
-          "[property][objectivity][bond]") {
+          "[property][objectivity][bond][heavy]") {
   const auto c = cube();
   REQUIRE(c.pairs.size() == 12);
   const std::vector<BondLoads<double>> zero(c.pairs.size());

@@ -62,8 +62,10 @@ TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
   CHECK(jb.at("simulated_s") == ja.at("simulated_s"));
 }
 
+// [heavy]: 50 s under the sanitizers; the inflow and its restart run there in
+// tests/unit/scene/test_inflow.cpp
 TEST_CASE("cone_ice --inflow: ice enters upstream and leaves downstream, and restarts bitwise",
-          "[regression][examples]") {
+          "[regression][examples][heavy]") {
   if (!have_bin_dir) {
     WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
     return;

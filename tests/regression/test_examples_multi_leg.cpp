@@ -4,6 +4,8 @@
 //
 // The binary is looked up in ICEDEM_BIN_DIR (see test_examples_lab.cpp). Without it the cases
 // only warn.
+#include <algorithm>
+
 #include "../common/example_run.hpp"
 
 namespace {
@@ -94,6 +96,48 @@ TEST_CASE("multi_leg: isolated cone in process and read back", "[regression][exa
   CHECK(rc.rc == 2);
   CHECK(count_lines(rc.err) == 1);
   CHECK(rc.err.find("--isolated-from") != std::string::npos);
+}
+
+TEST_CASE("multi_leg --inflow: ice enters upstream and leaves past the legs",
+          "[regression][examples][heavy]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path out = work_dir() / "inflow";
+  fs::remove_all(out);
+  // the tiny cones side by side (legs at y = -0.45 and 0.45 m, x = 0: both meet level ice) on an
+  // open sheet 0.8 m long and 2 m wide (8 x 20 spheres) for 1.6 s: the sheet travels 1.3 m,
+  // 1.6 sheet lengths; ice leaves 0.6 m past the legs' axis or 0.2 m off the sheet's lane; the
+  // isolated cone runs on the same open sheet
+  auto args = tiny(out, "2");
+  args[static_cast<std::size_t>(std::find(args.begin(), args.end(), "--duration") - args.begin() +
+                                1)] = "1.6";
+  args.insert(args.end(), {"--layout", "side", "--inflow", "--sheet-length", "0.8", "--sheet-width",
+                           "2", "--outflow-distance", "0.6"});
+  const auto j =
+      check_summary(run(args, "inflow"), out,
+                    {"inflow", "outflow_x_m", "outflow_y_m", "particles", "energy_carried_in_j",
+                     "energy_balance_error", "leg1_peak_force_x_n", "leg2_peak_force_x_n",
+                     "isolated_peak_force_x_n", "sheet_length_m"});
+  CHECK(j.at("inflow") == "true");
+  CHECK(std::stod(j.at("outflow_x_m")) == Approx(0.6));
+  CHECK(std::stod(j.at("outflow_y_m")) == Approx(1.0 + 0.2));
+  CHECK(std::stod(j.at("sheet_length_m")) == Approx(0.8));  // its own, not v T + 1.5 D
+  // ice has entered (the sheet had 160 spheres) and the count stays below what the closed sheet
+  // this record needs would hold (v T + 1.5 D = 2.2 m: 22 x 20 = 440)
+  const long n = std::stol(j.at("particles"));
+  INFO("particles at the end: " << n);
+  CHECK(n > 160);
+  CHECK(n < 22 * 20);
+  // the turnover is booked, the ledger closes to 1 %, both legs and the isolated cone met ice
+  CHECK(std::stod(j.at("energy_carried_in_j")) != 0);
+  CHECK(std::stod(j.at("energy_balance_error")) <= 0.01);
+  CHECK(std::stod(j.at("max_speed_over_drift")) <= 10);
+  CHECK(std::stod(j.at("leg1_peak_force_x_n")) > 0);
+  CHECK(std::stod(j.at("leg2_peak_force_x_n")) > 0);
+  CHECK(j.at("isolated") == "computed");
+  CHECK(std::stod(j.at("isolated_peak_force_x_n")) > 0);
 }
 
 TEST_CASE("multi_leg refuses bad input with status 2 and one line", "[regression][examples]") {

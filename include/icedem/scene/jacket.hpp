@@ -110,11 +110,14 @@ struct JacketSheet {
 /// duration 0: until the ice reaches the most downstream leg (gap / v + its travel / v, plus the
 /// first impact's 2 h / v) and then `window` longer; length 0: v duration + 1.5 D; width 0: the
 /// legs' lateral extent + D + 2 clearance D. The edge starts `gap` upstream of the most
-/// upstream leg's (legs[up]) contact radius.
+/// upstream leg's (legs[up]) contact radius. open_length > 0: an open sheet (level ice enters
+/// upstream as it advances, scene/inflow.hpp), whose size does not follow the duration: length 0
+/// gives open_length, width 0 at least the legs' spread across the drift plus open_length (the
+/// single cone's open sheet is 2 L_c by the larger of 2.5 D and 2 L_c).
 inline JacketSheet jacket_sheet(const std::vector<Leg>& legs, std::size_t up, const LevelIce& ice,
                                 const ConeGeometry& cone, double gap, double window,
                                 double clearance, double duration = 0, double length = 0,
-                                double width = 0) {
+                                double width = 0, double open_length = 0) {
   double travel_max = 0, ymin = legs[0].y, ymax = legs[0].y;
   for (const auto& l : legs) {
     travel_max = std::max(travel_max, l.travel);
@@ -123,9 +126,12 @@ inline JacketSheet jacket_sheet(const std::vector<Leg>& legs, std::size_t up, co
   }
   JacketSheet s;
   s.duration = duration > 0 ? duration : (gap + travel_max) / ice.v + 2 * ice.h / ice.v + window;
-  s.length = length > 0 ? length : ice.v * s.duration + 1.5 * cone.D;
+  s.length = length > 0        ? length
+             : open_length > 0 ? open_length
+                               : ice.v * s.duration + 1.5 * cone.D;
   s.lateral_extent = (ymax - ymin) + cone.D;
   s.width = width > 0 ? width : s.lateral_extent + 2 * clearance * cone.D;
+  if (width <= 0 && open_length > 0) s.width = std::max(s.width, (ymax - ymin) + open_length);
   s.y_centre = 0.5 * (ymin + ymax);
   s.x_front = legs[up].x - ice.contact_radius(cone) - gap;
   return s;
