@@ -254,7 +254,18 @@ struct ParallelBond {
     const auto s =
         bond_stress(sec, st.loads(k), static_cast<S>(p.moment_factor), p.tensile_uses_abs_normal);
     const bool scaled = st.scale_n.size() == st.size();
-    const auto chk = scaled ? breakage.check(s, st.scale_n[k], st.scale_s[k]) : breakage.check(s);
+    const S sn = scaled ? st.scale_n[k] : S(1), ss = scaled ? st.scale_s[k] : S(1);
+    auto chk = breakage.check(s, sn, ss);
+    if constexpr (mixed) {
+      // the update found the bond broken from its loads in S; rounded to State they may sit a
+      // rounding below its strength: name the mode nearest to failing (strengths lowered to
+      // just under the largest ratio), and keep that ratio
+      if (!chk.broken() && chk.ratio > S(0)) {
+        const S r = chk.ratio, f = r * S(1 - 1e-6);
+        chk = breakage.check(s, sn * f, ss * f);
+        chk.ratio = r;
+      }
+    }
     return {chk.mode, chk.term, static_cast<double>(chk.ratio), energy(st, k)};
   }
   /// Takes bond k's forces and torques of this step back off its two particles: the loads the
