@@ -178,8 +178,19 @@ BENCHMARK(BM_ParallelBondUpdate)
 
 // BM_ParallelBondUpdateBatch: the vectorised kernel alone (parallel_bond_update_batch, which
 // also computes the peripheral stresses) on one batch of 64 bonds held in L1, the same inputs as
-// above; the baseline is BM_ParallelBondUpdate (one bond at a time, no stresses).
-void BM_ParallelBondUpdateBatch(benchmark::State& state) {
+// above, compiled for the build's target (SSE2 on x86-64); the baseline is BM_ParallelBondUpdate
+// (one bond at a time, no stresses). BM_ParallelBondUpdateBatch_AVX2: the same kernel compiled
+// as the AVX2 clone the bond stage runs on a CPU that has it (core/dispatch.hpp), so that
+// BM_BondStep minus it is what the gather, the scatter and the breakage check cost.
+using Batch64 = icedem::BondBatch<double, 64>;
+void batch_default(Batch64& B) { icedem::parallel_bond_update_batch(B, 64, 1e-5, 1.0, false); }
+#if ICEDEM_X86_DISPATCH
+ICEDEM_TARGET_AVX2 void batch_avx2(Batch64& B) {
+  icedem::parallel_bond_update_batch(B, 64, 1e-5, 1.0, false);
+}
+#endif
+template <void (*Kernel)(Batch64&)>
+void batch_kernel(benchmark::State& state) {
   constexpr int n = 64;
   icedem::BondBatch<double, n> B;
   icedem::Rng rng(3);
@@ -209,7 +220,7 @@ void BM_ParallelBondUpdateBatch(benchmark::State& state) {
     // the loads and normals are updated in place; restart from the same inputs every 64 calls
     // so that they stay bounded (the copy is part of the timed loop: ~3 % of it)
     for (int rep = 0; rep < 64; ++rep) {
-      icedem::parallel_bond_update_batch(B, n, 1e-5, 1.0, false);
+      Kernel(B);
       benchmark::DoNotOptimize(B.tbz);
     }
     B = start;
@@ -218,7 +229,18 @@ void BM_ParallelBondUpdateBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 64 * n);
   state.counters["per_bond"] = per_item(64.0 * n);
 }
+void BM_ParallelBondUpdateBatch(benchmark::State& state) { batch_kernel<batch_default>(state); }
 BENCHMARK(BM_ParallelBondUpdateBatch)->UseRealTime()->ComputeStatistics("min", min_of);
+#if ICEDEM_X86_DISPATCH
+void BM_ParallelBondUpdateBatch_AVX2(benchmark::State& state) {
+  if (icedem::cpu::simd_level() != icedem::cpu::SimdLevel::avx2) {
+    state.SkipWithError("this CPU has no AVX2");
+    return;
+  }
+  batch_kernel<batch_avx2>(state);
+}
+BENCHMARK(BM_ParallelBondUpdateBatch_AVX2)->UseRealTime()->ComputeStatistics("min", min_of);
+#endif
 
 }  // namespace
 

@@ -212,7 +212,7 @@ ICEDEM_INLINE void parallel_bond_update_batch(BondBatch<S, N>& B, int count, S d
     // about n by spin (rotate_about, Cayley)
     const S t = S(0.5) * spin, dd = S(1) / (S(1) + t * t);
     const S cs = (S(1) - t * t) * dd, sn = S(2) * t * dd, omc = S(1) - cs;
-    auto carry = [&](S vx, S vy, S vz, S& ox, S& oy, S& oz) {
+    auto carry = [&](S vx, S vy, S vz, S& ox, S& oy, S& oz) ICEDEM_LAMBDA_INLINE {
       const S kv = (kx * vx + ky * vy + kz * vz) * q1c;
       S rx = vx * c + (ky * vz - kz * vy) + kx * kv;
       S ry = vy * c + (kz * vx - kx * vz) + ky * kv;
