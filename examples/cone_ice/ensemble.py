@@ -7,7 +7,8 @@ Each DIR holds seed_*/summary.json (one cone_ice run per seed: `cone_ice --seeds
 process per seed with `--seed k --out DIR/seed_k`); for seed summaries without the event peaks,
 the ensemble summary DIR/summary.json of `cone_ice --seeds` gives the pooled mean peak. Per group: the mean load over seeds (t
 interval, n - 1 degrees of freedom), the mean peak over every event of every seed (the summaries'
-event_peaks_x_n), the maximum over seeds, the failure-mode split, dt / t_c and the wall time.
+event_peaks_x_n), the maximum over seeds, the failure-mode split (of all breaks, and of the
+breaks at the events: event_breaks_tensile / _shear), dt / t_c and the wall time.
 The t quantile is the same table as the library's load::student_t975 (no SciPy needed)."""
 import argparse
 import glob
@@ -79,6 +80,13 @@ def main():
         mx = ci([r["peak_force_x_n"] for r in runs])
         tensile = sum(r["bonds_broken_tensile"] for r in runs)
         shear = sum(r["bonds_broken_shear"] for r in runs)
+        # the breaks at the events (runs older than the key: nan)
+        if all("event_breaks_tensile" in r for r in runs):
+            et = sum(r["event_breaks_tensile"] for r in runs)
+            es = sum(r["event_breaks_shear"] for r in runs)
+            event_tensile = et / (et + es) if et + es else float("nan")
+        else:
+            event_tensile = float("nan")
         rows.append({
             "label": label, "seeds": len(runs),
             "particle_diameter_m": runs[0]["particle_diameter_m"],
@@ -88,6 +96,7 @@ def main():
             "events": peak[2],
             "peak_force_x_n": mx[0], "peak_force_x_ci95_n": mx[1],
             "tensile_fraction": tensile / max(1, tensile + shear),
+            "event_tensile_fraction": event_tensile,
             "max_speed_over_drift": max(r["max_speed_over_drift"] for r in runs),
             "energy_balance_error_max": max(r["energy_balance_error"] for r in runs),
             "wall_s_per_run": sum(r["wall_s"] for r in runs) / len(runs),

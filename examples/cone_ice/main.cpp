@@ -29,6 +29,7 @@ namespace {
 struct SeedResult {
   std::vector<double> peaks;  ///< the event peaks of F_x [N]
   double mean_fx = 0, max_fx = 0, mean_peak = 0;
+  std::size_t event_tensile = 0, event_shear = 0;  ///< breaks at the events, by mode
   std::uint64_t seed = 0;
 };
 
@@ -131,6 +132,21 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
       j.set_raw("event_peaks_x_n", list + "]");
     }
     j.set("peak_events", static_cast<std::size_t>(sx.peaks.size()));
+    {  // how the events failed: the breaks within one smoothing width of each event's peak,
+       // beyond the crushing zone at the waterline (D / 2 + h from the cone's axis)
+      const auto em = load::event_failure_modes(sim->cracks().events(), sx.peaks,
+                                                load::breaking_cycle_options(sc.h, sc.v).smooth_s,
+                                                0.0, 0.0, 0.5 * sc.cone.D + sc.h);
+      std::size_t nt = 0, ns = 0, dom = 0;
+      for (const auto& m : em) nt += m.tensile, ns += m.shear, dom += m.tensile > m.shear ? 1 : 0;
+      res.event_tensile = nt, res.event_shear = ns;
+      j.set("event_breaks_tensile", nt);
+      j.set("event_breaks_shear", ns);
+      j.set_or_na(
+          "event_tensile_fraction",
+          nt + ns > 0 ? static_cast<double>(nt) / static_cast<double>(nt + ns) : std::nan(""));
+      j.set("events_tensile_dominated", dom);
+    }
     j.set("peak_force_z_n", sz.max);   // |F_z|
     j.set("mean_force_z_n", sz.mean);  // mean |F_z|
     j.set("mean_peak_force_z_n", sz.mean_peak);
@@ -306,6 +322,13 @@ int main(int argc, char** argv) {
     j.set("mean_peak_force_x_n", ci_peak.mean);
     j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
     j.set("peak_events", peaks.size());
+    std::size_t et = 0, es = 0;
+    for (const auto& r : all) et += r.event_tensile, es += r.event_shear;
+    j.set("event_breaks_tensile", et);
+    j.set("event_breaks_shear", es);
+    j.set_or_na(
+        "event_tensile_fraction",
+        et + es > 0 ? static_cast<double>(et) / static_cast<double>(et + es) : std::nan(""));
     std::string per;
     for (std::size_t k = 0; k < all.size(); ++k)
       per += (k ? "," : "") + cli::Json::num(all[k].mean_fx) + ":" +

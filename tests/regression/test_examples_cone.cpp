@@ -32,13 +32,17 @@ TEST_CASE("cone_ice: a tiny scene end to end, and a restart continues bitwise",
   fs::remove_all(b);
   auto args = tiny(a);
   args.insert(args.end(), {"--checkpoint-every", "8000"});
-  const auto ja =
-      check_summary(run(args, "straight"), a,
-                    {"peak_force_x_n", "mean_force_x_n", "mean_peak_force_x_n", "peak_force_z_n",
-                     "breaking_frequency_hz", "iso_croasdale_n", "iso_ralston_n", "particles",
-                     "bonds", "bonds_broken", "steps", "simulated_s", "wall_s", "state_hash",
-                     "energy_balance_error", "params_file"});
+  const auto ja = check_summary(
+      run(args, "straight"), a,
+      {"peak_force_x_n", "mean_force_x_n", "mean_peak_force_x_n", "peak_force_z_n",
+       "breaking_frequency_hz", "iso_croasdale_n", "iso_ralston_n", "particles", "bonds",
+       "bonds_broken", "steps", "simulated_s", "wall_s", "state_hash", "energy_balance_error",
+       "params_file", "event_breaks_tensile", "event_breaks_shear", "events_tensile_dominated"});
   CHECK(std::stod(ja.at("peak_force_x_n")) > 0);  // the ice met the cone
+  // the breaks at the events are some of the breaks; an event is dominated by one mode at most
+  CHECK(std::stoll(ja.at("event_breaks_tensile")) + std::stoll(ja.at("event_breaks_shear")) <=
+        std::stoll(ja.at("bonds_broken")));
+  CHECK(std::stoll(ja.at("events_tensile_dominated")) <= std::stoll(ja.at("peak_events")));
   // physics.md 7: the shortest contact (ice-ice or ice-structure) spans >= 10 steps, the
   // default --contact-steps (the step is t_c / 10 to a rounding when the contact chooses it)
   CHECK(std::stod(ja.at("timestep_over_contact_time")) <= 0.1 * (1 + 1e-12));

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <vector>
 
+#include "../bond/crack_log.hpp"
 #include "../core/error.hpp"
 #include "../core/types.hpp"
 
@@ -177,6 +178,41 @@ inline LoadStats analyse_breaking(const std::vector<double>& t, const std::vecto
     if (t[k] >= t_from) ti.push_back(t[k]), yi.push_back(abs_value ? std::abs(y[k]) : y[k]);
   if (ti.size() < 3) return {};  // nothing to analyse (the ice never got there)
   return analyse(ti, yi, breaking_cycle_options(h, v), 0.2 * v / (10 * h), 10 * v / h);
+}
+
+/// The bond breaks of one breaking event, by mode.
+struct EventModes {
+  std::size_t tensile = 0, shear = 0;
+};
+/// How each breaking event failed: the breaks (crack log, commit order) within window_s of the
+/// event's peak time and at least r_min horizontally from the structure's vertical axis through
+/// (x0, y0), counted by mode per event. The load of a bending event drops when the circumferential
+/// crack forms, so the breaks about the peak are the ones that end it; r_min leaves out the local
+/// crushing at the waterline and the rubble on the cone face, which break in every cycle whatever
+/// ends it. A break within the windows of two peaks counts for both (it cannot happen with the
+/// breaking-cycle settings: their peaks are 0.5 h / v apart, ten smoothing widths).
+inline std::vector<EventModes> event_failure_modes(const std::vector<CrackEvent>& cracks,
+                                                   const std::vector<Peak>& peaks, double window_s,
+                                                   double x0, double y0, double r_min) {
+  require_non_negative("event window [s]", window_s);
+  require_non_negative("event r_min [m]", r_min);
+  require_finite("event axis x0 [m]", x0);
+  require_finite("event axis y0 [m]", y0);
+  for (std::size_t k = 1; k < peaks.size(); ++k)
+    if (!(peaks[k].time >= peaks[k - 1].time))
+      throw InputError("event_failure_modes: peak times not ascending at " + std::to_string(k));
+  std::vector<EventModes> out(peaks.size());
+  for (const CrackEvent& c : cracks) {
+    if (c.mode != BreakMode::tensile && c.mode != BreakMode::shear) continue;
+    if (std::hypot(c.position.x() - x0, c.position.y() - y0) < r_min) continue;
+    auto it = std::lower_bound(peaks.begin(), peaks.end(), c.time - window_s,
+                               [](const Peak& p, double t) { return p.time < t; });
+    for (; it != peaks.end() && it->time <= c.time + window_s; ++it) {
+      auto& m = out[static_cast<std::size_t>(it - peaks.begin())];
+      ++(c.mode == BreakMode::tensile ? m.tensile : m.shear);
+    }
+  }
+  return out;
 }
 
 /// Sizes (particle counts) of the pieces the intact bonds hold together, largest first.
