@@ -33,6 +33,11 @@ struct SeedResult {
   std::uint64_t seed = 0;
 };
 
+/// The tensile share of t tensile and s shear breaks (NaN when there are none).
+double tensile_share(std::size_t t, std::size_t s) {
+  return t + s > 0 ? static_cast<double>(t) / static_cast<double>(t + s) : std::nan("");
+}
+
 /// One run of the scene: the simulation, its records, plot and summary in sc.out.
 int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, SeedResult& res) {
   return scene::with_ice_policies(sc, [&](auto damping, auto state) -> int {
@@ -142,9 +147,7 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
       res.event_tensile = nt, res.event_shear = ns;
       j.set("event_breaks_tensile", nt);
       j.set("event_breaks_shear", ns);
-      j.set_or_na(
-          "event_tensile_fraction",
-          nt + ns > 0 ? static_cast<double>(nt) / static_cast<double>(nt + ns) : std::nan(""));
+      j.set_or_na("event_tensile_fraction", tensile_share(nt, ns));
       j.set("events_tensile_dominated", dom);
     }
     j.set("peak_force_z_n", sz.max);   // |F_z|
@@ -326,9 +329,7 @@ int main(int argc, char** argv) {
     for (const auto& r : all) et += r.event_tensile, es += r.event_shear;
     j.set("event_breaks_tensile", et);
     j.set("event_breaks_shear", es);
-    j.set_or_na(
-        "event_tensile_fraction",
-        et + es > 0 ? static_cast<double>(et) / static_cast<double>(et + es) : std::nan(""));
+    j.set_or_na("event_tensile_fraction", tensile_share(et, es));
     std::string per;
     for (std::size_t k = 0; k < all.size(); ++k)
       per += (k ? "," : "") + cli::Json::num(all[k].mean_fx) + ":" +
