@@ -8,6 +8,9 @@
 // Arguments: {side, threads}; side^3 particles, 3 side^2 (side - 1) bonds:
 // side 32 -> 95 232 bonds (~1e5), side 70 -> 1 014 300 bonds (~1e6).
 // Counters: per_bond_step, per_particle_step (seconds, SI prefix in the console).
+// BM_BondStep_ByBond: BM_BondStep with SimulationOptions::bond_sum_order = by_bond (each bond's
+// loads into a per-bond buffer, then each particle sums its bonds in bond order: the order a
+// domain decomposition keeps, docs/distributed.md) against the colour-ordered scatter.
 // BM_BondStep_Mixed: the same with the bond loads and normals kept in float (mixed precision,
 // ParallelBond<double, MohrCoulomb<double>, float>), beside BM_BondStep as its baseline.
 //
@@ -70,10 +73,12 @@ BondSimOf<State> bonded_block(std::int64_t side) {
 }
 
 template <class State>
-void bond_step(benchmark::State& state) {
+void bond_step(benchmark::State& state,
+               icedem::BondSumOrder order = icedem::BondSumOrder::colours) {
   const std::int64_t side = state.range(0);
   icedem::set_threads(static_cast<int>(state.range(1)));
   auto sim = bonded_block<State>(side);
+  sim.options().bond_sum_order = order;
   const double dt = 1e-5;
   sim.check_timestep(dt);
   sim.initialize();
@@ -88,6 +93,9 @@ void bond_step(benchmark::State& state) {
   state.counters["bond_bytes"] = static_cast<double>(sim.bonds().bytes()) / bonds;
 }
 void BM_BondStep(benchmark::State& state) { bond_step<double>(state); }
+void BM_BondStep_ByBond(benchmark::State& state) {
+  bond_step<double>(state, icedem::BondSumOrder::by_bond);
+}
 void BM_BondStep_Mixed(benchmark::State& state) { bond_step<float>(state); }
 // 10^5 bonds, then 10^6 (10 iterations), on 1 and 2 threads
 void small_block(benchmark::internal::Benchmark* b) {
@@ -99,8 +107,10 @@ void large_block(benchmark::internal::Benchmark* b) {
   b->UseRealTime()->ComputeStatistics("min", min_of)->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_BondStep)->Apply(small_block);
+BENCHMARK(BM_BondStep_ByBond)->Apply(small_block);
 BENCHMARK(BM_BondStep_Mixed)->Apply(small_block);
 BENCHMARK(BM_BondStep)->Apply(large_block);
+BENCHMARK(BM_BondStep_ByBond)->Apply(large_block);
 BENCHMARK(BM_BondStep_Mixed)->Apply(large_block);
 
 void BM_ParallelBondUpdate(benchmark::State& state) {

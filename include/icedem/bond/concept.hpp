@@ -14,6 +14,11 @@
 //                                         forces and torques added to particles.f / .torque, and
 //                                         pending[k] = a nonzero BreakMode for each bond that fails
 //                                         (pending[k0..k1) is cleared first); returns how many
+//   update_loads(store, particles, k0, k1, dt, pending, loads)
+//                                         optional: update() with bond k's force on b and
+//                                         torques on a and b written to loads[9k, 9k + 9)
+//                                         instead of added to the particles (needed for
+//                                         SimulationOptions::bond_sum_order = by_bond)
 //   on_break(store, particles, k)         BondBreak: mode, dominant term, stress ratio, energy held
 //   release(store, k)                     zero the loads of broken bond k
 //   withdraw(store, particles, k)         optional: take bond k's forces and torques of this

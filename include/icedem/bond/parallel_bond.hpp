@@ -103,20 +103,29 @@ struct ParallelBond {
   /// AVX2 clone where the CPU has AVX2 (core/dispatch.hpp; the same results bit for bit).
   index_t update(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1, S dt,
                  std::uint8_t* const pend) const {
+    return update_loads(st, ps, k0, k1, dt, pend, nullptr);
+  }
+  /// update() with bond k's loads written to loads[9k, 9k + 9) (force on b, torque on a, torque
+  /// on b) instead of added to the particles, when `loads` is not null: the bond stage then sums
+  /// them per particle in bond order (sim/detail/bond_stage.hpp).
+  index_t update_loads(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1, S dt,
+                       std::uint8_t* const pend, S* const loads) const {
 #if ICEDEM_X86_DISPATCH
-    if (cpu::simd_level() == cpu::SimdLevel::avx2) return update_avx2(st, ps, k0, k1, dt, pend);
+    if (cpu::simd_level() == cpu::SimdLevel::avx2)
+      return update_avx2(st, ps, k0, k1, dt, pend, loads);
 #endif
-    return update_chunk(st, ps, k0, k1, dt, pend);
+    return update_chunk(st, ps, k0, k1, dt, pend, loads);
   }
 #if ICEDEM_X86_DISPATCH
   ICEDEM_TARGET_AVX2 index_t update_avx2(store_type& st, ParticleStore<S>& ps, index_t k0,
-                                         index_t k1, S dt, std::uint8_t* const pend) const {
-    return update_chunk(st, ps, k0, k1, dt, pend);
+                                         index_t k1, S dt, std::uint8_t* const pend,
+                                         S* const loads) const {
+    return update_chunk(st, ps, k0, k1, dt, pend, loads);
   }
 #endif
-  /// update() for the build's own target (what each clone inlines).
+  /// update_loads() for the build's own target (what each clone inlines).
   ICEDEM_INLINE index_t update_chunk(store_type& st, ParticleStore<S>& ps, index_t k0, index_t k1,
-                                     S dt, std::uint8_t* const pend) const {
+                                     S dt, std::uint8_t* const pend, S* const LB) const {
     const S beta = static_cast<S>(p.moment_factor);
     const bool absn = p.tensile_uses_abs_normal;
     const bool scaled = st.scale_n.size() == st.size() && st.size() > 0;
@@ -222,12 +231,19 @@ struct ParallelBond {
       // loads onto the particles, and the criterion, bond by bond
       for (int j = 0; j < nb; ++j) {
         const auto ku = static_cast<std::size_t>(idx[j]);
-        const auto a = 3 * static_cast<std::size_t>(A[ku]),
-                   b = 3 * static_cast<std::size_t>(Bp[ku]);
-        F[a] -= B.Fx[j], F[a + 1] -= B.Fy[j], F[a + 2] -= B.Fz[j];
-        F[b] += B.Fx[j], F[b + 1] += B.Fy[j], F[b + 2] += B.Fz[j];
-        T[a] += B.tax[j], T[a + 1] += B.tay[j], T[a + 2] += B.taz[j];
-        T[b] += B.tbx[j], T[b + 1] += B.tby[j], T[b + 2] += B.tbz[j];
+        if (LB) {
+          S* const o = LB + 9 * ku;
+          o[0] = B.Fx[j], o[1] = B.Fy[j], o[2] = B.Fz[j];
+          o[3] = B.tax[j], o[4] = B.tay[j], o[5] = B.taz[j];
+          o[6] = B.tbx[j], o[7] = B.tby[j], o[8] = B.tbz[j];
+        } else {
+          const auto a = 3 * static_cast<std::size_t>(A[ku]),
+                     b = 3 * static_cast<std::size_t>(Bp[ku]);
+          F[a] -= B.Fx[j], F[a + 1] -= B.Fy[j], F[a + 2] -= B.Fz[j];
+          F[b] += B.Fx[j], F[b + 1] += B.Fy[j], F[b + 2] += B.Fz[j];
+          T[a] += B.tax[j], T[a + 1] += B.tay[j], T[a + 2] += B.taz[j];
+          T[b] += B.tbx[j], T[b + 1] += B.tby[j], T[b + 2] += B.tbz[j];
+        }
         if constexpr (can_break) {
           BondStress<S> s;
           s.sigma_normal = B.sig_n[j];

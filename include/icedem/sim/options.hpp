@@ -9,6 +9,19 @@
 
 namespace icedem {
 
+/// The order in which a particle's bond loads are summed. Both give the same bits on every
+/// thread count; they differ from each other in the last bits of f and torque.
+enum class BondSumOrder {
+  /// Chunks of the bond list, coloured so that no two of a colour share a particle, scattered
+  /// colour by colour (a function of the whole bond list's colouring; the faster on one
+  /// machine, docs/distributed.md).
+  colours,
+  /// Each bond's loads into a per-bond buffer, then each particle sums its bonds in ascending
+  /// bond index: an order that no colouring and no split of the list changes (what a domain
+  /// decomposition must keep to be bitwise identical on any rank count).
+  by_bond
+};
+
 /// Run-time options of a simulation (policies carry the physics; these carry the numerics).
 struct SimulationOptions {
   bool check_timestep = true;    ///< refuse a step above safety * dt_crit (explicit opt-out)
@@ -20,6 +33,7 @@ struct SimulationOptions {
   double guard_speed = 0;
   bool track_energy = false;  ///< keep the energy ledger's running sums (costs a little)
   bool check_finite = true;   ///< non-finite watchdog after every step
+  BondSumOrder bond_sum_order = BondSumOrder::colours;  ///< see BondSumOrder
   /// Write a checkpoint every this many steps (0: never) to checkpoint_path, atomically, after
   /// the step has passed the watchdog: the file on disk is always the last good state.
   std::int64_t checkpoint_every = 0;

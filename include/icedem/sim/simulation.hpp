@@ -290,6 +290,17 @@ class Simulation {
   friend struct detail::CheckpointIO;
   static constexpr const char* integrator_name() { return Integrator::name; }
 
+  /// bond_sum_order = by_bond needs a bond model with update_loads(): refused before a step.
+  void check_sum_order() const {
+    if constexpr (bonded) {
+      if constexpr (!detail::BondStage<S, Bond>::can_sum_by_bond)
+        if (opt_.bond_sum_order == BondSumOrder::by_bond)
+          throw InputError(
+              "bond_sum_order = by_bond: the bond model has no update_loads() to write its "
+              "loads per bond (bond/concept.hpp); use BondSumOrder::colours");
+    }
+  }
+
   // ---------------------------------------------------------------- the stages
   /// Bond adjacency, colouring and strength scatter; the skin.
   void prepare_topology() {
@@ -370,7 +381,8 @@ class Simulation {
       });
     }
     zero_loads();
-    if constexpr (bonded) bonds_.compute(bond_, p_, dt);
+    if constexpr (bonded)
+      bonds_.compute(bond_, p_, dt, opt_.bond_sum_order == BondSumOrder::by_bond);
     if constexpr (contacts_on) {
       const bool compress_only = bonded && keep_compression();
       auto joined = [&](index_t i, index_t j) { return bonds_.intact_between(i, j); };

@@ -184,3 +184,13 @@ TEST_CASE("a central spring's state is checkpointed and hashed through its field
   CHECK(c.cracks().size() == a.cracks().size());
   CHECK(c.bonds().fn[0] == a.bonds().fn[0]);
 }
+
+TEST_CASE("bond_sum_order = by_bond with a model that has no update_loads() is refused by name",
+          "[unit][bonds][validation]") {
+  SimulationOptions opt;
+  opt.bond_sum_order = BondSumOrder::by_bond;
+  auto sim = pair(0.0, CentralSpring<double>{}, opt);
+  CHECK_THROWS_WITH(sim.step(1e-6), Catch::Contains("bond_sum_order = by_bond") &&
+                                        Catch::Contains("update_loads()"));
+  CHECK(sim.steps() == 0);  // refused before the step: nothing moved
+}

@@ -6,8 +6,12 @@
 // Determinism: bonds are cut into chunks of consecutive bonds and chunks that share a particle
 // get different colours; a colour's chunks run in parallel, each in bond order, so every
 // particle receives its bond loads in an order fixed by the bond list, not by the threads.
+// With SimulationOptions::bond_sum_order = by_bond, each bond's loads go to a per-bond buffer
+// and each particle sums its own, in ascending bond index, into a zero before adding the sum:
+// an order no colouring and no split of the list changes (docs/distributed.md).
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -31,8 +35,10 @@ struct BondTopology {
   index_t chunk_size = 1;
   std::vector<index_t> chunk_color_offset{0}, chunk_order;
   std::vector<index_t> adj_offset{0}, adj;
+  /// adj's entries as 2 k + (1 if the particle is bond k's end b): the by-bond gather's list
+  std::vector<index_t> gadj;
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return (chunk_order.size() + adj.size()) * sizeof(index_t);
+    return (chunk_order.size() + adj.size() + gadj.size()) * sizeof(index_t);
   }
 };
 
@@ -151,13 +157,21 @@ class BondStage {
     for (index_t i = 0; i < n; ++i)
       topo.adj_offset[static_cast<std::size_t>(i) + 1] +=
           topo.adj_offset[static_cast<std::size_t>(i)];
+    if (m > std::numeric_limits<index_t>::max() / 2)
+      throw InputError("bond list: " + std::to_string(m) + " bonds, more than " +
+                       std::to_string(std::numeric_limits<index_t>::max() / 2) +
+                       " (the adjacency's 2 k + side entries)");
     topo.adj.resize(static_cast<std::size_t>(topo.adj_offset.back()));
     std::vector<index_t> fill(topo.adj_offset.begin(), topo.adj_offset.end() - 1);
+    topo.gadj.resize(topo.adj.size());
     for (index_t k = 0; k < m; ++k) {
-      topo.adj[static_cast<std::size_t>(
-          fill[static_cast<std::size_t>(store.a[static_cast<std::size_t>(k)])]++)] = k;
-      topo.adj[static_cast<std::size_t>(
-          fill[static_cast<std::size_t>(store.b[static_cast<std::size_t>(k)])]++)] = k;
+      const auto ku = static_cast<std::size_t>(k);
+      for (const index_t side : {0, 1}) {
+        auto& at = fill[static_cast<std::size_t>(side ? store.b[ku] : store.a[ku])];
+        topo.adj[static_cast<std::size_t>(at)] = k;
+        topo.gadj[static_cast<std::size_t>(at)] = 2 * k + side;
+        ++at;
+      }
     }
     // chunks of consecutive bonds (packings create them in spatial order, so a chunk touches
     // a compact group of particles and few chunks conflict)
@@ -174,8 +188,19 @@ class BondStage {
   }
 
   // ------------------------------------------------------------ the step
-  /// Every intact bond's update through the model, colour by colour; marks the breaks found.
-  void compute(const Bond& model, ParticleStore<S>& p, S dt) {
+  /// Whether the model can write its loads to a per-bond buffer (update_loads), which the
+  /// by-bond summation order needs.
+  static constexpr bool can_sum_by_bond =
+      requires(const Bond& m, store_type& st, ParticleStore<S>& p, S dt, std::uint8_t* q, S* l) {
+    m.update_loads(st, p, index_t{0}, index_t{0}, dt, q, l);
+  };
+  /// Every intact bond's update through the model; marks the breaks found. by_bond: summed per
+  /// particle in bond order (compute_by_bond), else colour by colour.
+  void compute(const Bond& model, ParticleStore<S>& p, S dt, bool by_bond = false) {
+    if constexpr (can_sum_by_bond) {
+      if (by_bond) return compute_by_bond(model, p, dt);
+    }
+    (void)by_bond;  // Simulation refuses by_bond for a model without update_loads()
     const index_t ncol = static_cast<index_t>(topo.chunk_color_offset.size()) - 1;
     index_t broken = 0;
     const index_t m = store.size(), cs = topo.chunk_size;
@@ -192,6 +217,46 @@ class BondStage {
                              });
     }
     pending_count_ = broken;
+  }
+
+  /// Two phases: every intact bond's loads into a per-bond buffer (chunks in parallel, no
+  /// colours: nothing is shared), then each particle sums its bonds' loads in ascending bond
+  /// index (its adjacency list's order), on the team, a particle per iteration.
+  void compute_by_bond(const Bond& model, ParticleStore<S>& p, S dt) {
+    const index_t m = store.size(), n = p.size();
+    constexpr index_t cs = BondTopology::chunk;
+    pending_.resize(static_cast<std::size_t>(m));
+    loads_.resize(9 * static_cast<std::size_t>(m));
+    std::uint8_t* const pend = pending_.data();
+    S* const L = loads_.data();
+    const index_t nch = (m + cs - 1) / cs;
+    pending_count_ = parallel_sum(static_cast<std::int64_t>(m) >= parallel_threshold, 0, nch,
+                                  index_t{0}, [&](std::int64_t q) ICEDEM_LAMBDA_INLINE {
+                                    const index_t k0 = static_cast<index_t>(q) * cs,
+                                                  k1 = std::min(m, k0 + cs);
+                                    return model.update_loads(store, p, k0, k1, dt, pend, L);
+                                  });
+    const index_t* const off = topo.adj_offset.data();
+    const index_t* const adj = topo.gadj.data();
+    const std::uint8_t* const intact_ = store.intact.data();
+    S* const F = p.f.data();
+    S* const T = p.torque.data();
+    parallel_for(n >= parallel_threshold, 0, n, [&](std::int64_t ii) ICEDEM_LAMBDA_INLINE {
+      const auto i = static_cast<std::size_t>(ii);
+      S fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+      for (index_t q = off[i]; q < off[i + 1]; ++q) {
+        const auto e = static_cast<std::size_t>(adj[static_cast<std::size_t>(q)]);
+        const std::size_t k = e >> 1, side = e & 1;
+        if (!intact_[k]) continue;
+        const S* const l = L + 9 * k;
+        const S sg = side ? S(1) : S(-1);
+        const S* const t = l + 3 + 3 * side;
+        fx += sg * l[0], fy += sg * l[1], fz += sg * l[2];
+        tx += t[0], ty += t[1], tz += t[2];
+      }
+      F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
+      T[3 * i] += tx, T[3 * i + 1] += ty, T[3 * i + 2] += tz;
+    });
   }
 
   /// Applies the breaks compute() marked, in bond order: a crack-log entry each (the model
@@ -289,6 +354,7 @@ class BondStage {
 
  private:
   std::vector<std::uint8_t> pending_;
+  std::vector<S> loads_;
   index_t pending_count_ = 0;
   bool bulk_ = false;
 };

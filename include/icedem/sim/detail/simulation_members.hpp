@@ -166,6 +166,7 @@ void ICEDEM_SIMULATION::check_timestep(S dt) {
 ICEDEM_SIMULATION_TEMPLATE
 void ICEDEM_SIMULATION::step(S dt) {
   check_timestep(dt);
+  check_sum_order();
   if (!initialized_) initialize();
   constexpr bool sync = Integrator::synchronous_velocity;
   if constexpr (!sync) {
@@ -196,6 +197,7 @@ void ICEDEM_SIMULATION::step(S dt) {
 
 ICEDEM_SIMULATION_TEMPLATE
 void ICEDEM_SIMULATION::initialize() {
+  check_sum_order();
   prepare_topology();
   update_broadphase(true);
   compute_loads(S(0));
