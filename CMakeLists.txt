@@ -30,6 +30,7 @@ else()
 endif()
 
 option(ICEDEM_USE_OPENMP "Use OpenMP (if found) for parallel loops" ON)
+option(ICEDEM_USE_MPI "Provide icedem::mpi, the MPI layer (if MPI is found)" ON)
 option(ICEDEM_BUILD_TESTS "Build the icedem test suite" ${ICEDEM_IS_TOP_LEVEL})
 option(ICEDEM_BUILD_EXAMPLES "Build the icedem example programs" ${ICEDEM_IS_TOP_LEVEL})
 option(ICEDEM_BUILD_BENCH "Build the icedem micro-benchmarks (needs google benchmark)"
@@ -64,6 +65,18 @@ if(ICEDEM_USE_OPENMP)
   endif()
 endif()
 
+# MPI: only the optional icedem::mpi target uses it; nothing else in the library does, and a
+# build without it is the same build
+set(ICEDEM_WITH_MPI OFF)
+if(ICEDEM_USE_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(ICEDEM_WITH_MPI ON)
+  else()
+    message(STATUS "icedem: MPI not found, icedem::mpi not provided")
+  endif()
+endif()
+
 # ---------------------------------------------------------------------------
 # The library (header-only INTERFACE target)
 # ---------------------------------------------------------------------------
@@ -80,6 +93,14 @@ if(ICEDEM_WITH_OPENMP)
   target_link_libraries(icedem INTERFACE OpenMP::OpenMP_CXX)
 endif()
 
+# The MPI layer (include/icedem/mpi/): icedem plus MPI's C API.
+if(ICEDEM_WITH_MPI)
+  add_library(icedem_mpi INTERFACE)
+  add_library(icedem::mpi ALIAS icedem_mpi)
+  set_target_properties(icedem_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(icedem_mpi INTERFACE icedem MPI::MPI_CXX)
+endif()
+
 # ---------------------------------------------------------------------------
 # Install / package config
 # ---------------------------------------------------------------------------
@@ -94,6 +115,14 @@ if(ICEDEM_INSTALL)
           NAMESPACE icedem::
           FILE icedemTargets.cmake
           DESTINATION ${ICEDEM_INSTALL_CMAKEDIR})
+  # its own export set: icedemConfig.cmake loads it only where the consumer finds MPI too
+  if(ICEDEM_WITH_MPI)
+    install(TARGETS icedem_mpi EXPORT icedemMpiTargets)
+    install(EXPORT icedemMpiTargets
+            NAMESPACE icedem::
+            FILE icedemMpiTargets.cmake
+            DESTINATION ${ICEDEM_INSTALL_CMAKEDIR})
+  endif()
 
   configure_package_config_file(
     "${PROJECT_SOURCE_DIR}/cmake/icedemConfig.cmake.in"
@@ -146,7 +175,7 @@ if(ICEDEM_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
 endif()
 
 if(ICEDEM_IS_TOP_LEVEL)
-  message(STATUS "icedem ${PROJECT_VERSION}: OpenMP=${ICEDEM_WITH_OPENMP} "
+  message(STATUS "icedem ${PROJECT_VERSION}: OpenMP=${ICEDEM_WITH_OPENMP} MPI=${ICEDEM_WITH_MPI} "
                  "tests=${ICEDEM_BUILD_TESTS} examples=${ICEDEM_BUILD_EXAMPLES} "
                  "bench=${ICEDEM_BUILD_BENCH} Werror=${ICEDEM_WARNINGS_AS_ERRORS} "
                  "sanitize=${ICEDEM_SANITIZE}")

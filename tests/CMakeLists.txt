@@ -127,6 +127,10 @@ file(GLOB_RECURSE _icedem_headers CONFIGURE_DEPENDS
      RELATIVE "${_icedem_include_root}"
      "${_icedem_include_root}/icedem/*.hpp")
 list(FILTER _icedem_headers INCLUDE REGEX "^icedem/[^/]+/")
+# the MPI layer's headers need MPI: checked below with icedem::mpi, where it exists
+set(_icedem_mpi_headers ${_icedem_headers})
+list(FILTER _icedem_mpi_headers INCLUDE REGEX "^icedem/mpi/")
+list(FILTER _icedem_headers EXCLUDE REGEX "^icedem/mpi/")
 # the top-level headers are forwarders (one-line includes of the folders' headers, kept for
 # code written against the first version) and the umbrella: one file includes them all
 file(GLOB _icedem_forwarders CONFIGURE_DEPENDS RELATIVE "${_icedem_include_root}"
@@ -151,11 +155,50 @@ if(_icedem_headers AND ICEDEM_HEADER_CHECK)
   add_library(icedem_header_compile OBJECT ${_hdr_sources})
   target_link_libraries(icedem_header_compile PRIVATE icedem::icedem)
   icedem_target_warnings(icedem_header_compile)
+  if(TARGET icedem::mpi AND _icedem_mpi_headers)
+    set(_mpi_hdr_sources)
+    foreach(hdr IN LISTS _icedem_mpi_headers)
+      string(MAKE_C_IDENTIFIER "${hdr}" _stem)
+      set(_src "${_hdr_dir}/${_stem}.cpp")
+      file(CONFIGURE OUTPUT "${_src}" CONTENT "#include <${hdr}>\n" @ONLY)
+      list(APPEND _mpi_hdr_sources "${_src}")
+    endforeach()
+    add_library(icedem_mpi_header_compile OBJECT ${_mpi_hdr_sources})
+    target_link_libraries(icedem_mpi_header_compile PRIVATE icedem::mpi)
+    icedem_target_warnings(icedem_mpi_header_compile)
+    add_dependencies(icedem_header_compile icedem_mpi_header_compile)
+  endif()
 
   add_test(NAME package.headers_compile
            COMMAND "${CMAKE_COMMAND}" --build "${PROJECT_BINARY_DIR}"
                    --target icedem_header_compile --config $<CONFIG>)
   set_tests_properties(package.headers_compile PROPERTIES LABELS "unit" TIMEOUT 600)
+endif()
+
+# ---------------------------------------------------------------------------
+# MPI tests (tests/mpi/*.cpp, where icedem::mpi and mpiexec exist): each program on 2 ranks
+# and on 4 (oversubscribed on a 2-core machine); a program checks collectively and exits
+# non-zero on any rank's failure.
+# ---------------------------------------------------------------------------
+file(GLOB _mpi_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp")
+if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
+  foreach(src IN LISTS _mpi_tests)
+    get_filename_component(_name "${src}" NAME_WE)
+    add_executable(icedem_mpi_${_name} "${src}")
+    target_link_libraries(icedem_mpi_${_name} PRIVATE icedem::mpi)
+    icedem_target_warnings(icedem_mpi_${_name})
+    foreach(np IN ITEMS 2 4)
+      add_test(NAME mpi.${_name}.np${np}
+               COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                       ${MPIEXEC_PREFLAGS} $<TARGET_FILE:icedem_mpi_${_name}> ${MPIEXEC_POSTFLAGS})
+      # Open MPI refuses root without these (CI runs as root); its own allocations are not
+      # ours to leak-check
+      set_tests_properties(mpi.${_name}.np${np} PROPERTIES LABELS "mpi" TIMEOUT 300
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endforeach()
+  endforeach()
+elseif(_mpi_tests)
+  message(STATUS "icedem: MPI not found, the MPI tests are not built")
 endif()
 
 # ---------------------------------------------------------------------------

@@ -1,0 +1,285 @@
+#pragma once
+// Moving particles between MPI ranks (docs/distributed.md): migration of the particles whose
+// owner changed, with every field the particle store declares (core/field_pack.hpp), and the
+// halo: each rank's ghosts (the particles of other ranks within the halo width of its
+// sub-domain), built once per neighbour-list rebuild and refreshed every step. Everything is
+// sorted by global id on arrival, so what a rank holds depends on the decomposition only, not
+// on where the particles were before or in which order messages came.
+//
+// Needs MPI (link icedem::mpi). Collective calls: every rank of the communicator calls them in
+// the same order.
+// the C API only (Open MPI's and MPICH's deprecated C++ bindings are not needed, and theirs
+// do not compile warning-free)
+#ifndef OMPI_SKIP_MPICXX
+#define OMPI_SKIP_MPICXX 1
+#endif
+#ifndef MPICH_SKIP_MPICXX
+#define MPICH_SKIP_MPICXX 1
+#endif
+#include <mpi.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../core/field_pack.hpp"
+#include "../domain/decomposition.hpp"
+#include "../particles/particle_store.hpp"
+
+namespace icedem::mpi {
+
+/// Throws SimulationError naming the call when an MPI call fails.
+inline void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) {
+    char msg[MPI_MAX_ERROR_STRING];
+    int len = 0;
+    MPI_Error_string(rc, msg, &len);
+    throw SimulationError(std::string(what) + ": " +
+                          std::string(msg, static_cast<std::size_t>(len)));
+  }
+}
+inline int rank_of(MPI_Comm comm) {
+  int r = 0;
+  check(MPI_Comm_rank(comm, &r), "MPI_Comm_rank");
+  return r;
+}
+inline int size_of(MPI_Comm comm) {
+  int n = 0;
+  check(MPI_Comm_size(comm, &n), "MPI_Comm_size");
+  return n;
+}
+
+/// Traffic of one exchange on this rank.
+struct Traffic {
+  std::int64_t items_sent = 0, items_received = 0;
+  std::int64_t bytes_sent = 0, bytes_received = 0;
+  int messages_sent = 0;  ///< ranks this one sent a non-empty message to
+};
+
+/// Sends out[r] to rank r and returns what every rank sent here, concatenated in rank order;
+/// from[r] is where rank r's part begins (from[size] = the total). Collective.
+inline std::vector<std::byte> all_to_all(const std::vector<std::vector<std::byte>>& out,
+                                         std::vector<std::size_t>& from, MPI_Comm comm) {
+  const int n = size_of(comm);
+  if (static_cast<int>(out.size()) != n)
+    throw InputError("all_to_all: " + std::to_string(out.size()) + " messages for " +
+                     std::to_string(n) + " ranks");
+  std::vector<int> sc(static_cast<std::size_t>(n)), rc(static_cast<std::size_t>(n)),
+      sd(static_cast<std::size_t>(n)), rd(static_cast<std::size_t>(n));
+  std::vector<std::byte> send;
+  for (int r = 0; r < n; ++r) {
+    const auto& m = out[static_cast<std::size_t>(r)];
+    if (m.size() > static_cast<std::size_t>(INT_MAX) ||
+        send.size() > static_cast<std::size_t>(INT_MAX) - m.size())
+      throw SimulationError("all_to_all: more than 2^31 bytes to send in one exchange");
+    sd[static_cast<std::size_t>(r)] = static_cast<int>(send.size());
+    sc[static_cast<std::size_t>(r)] = static_cast<int>(m.size());
+    send.insert(send.end(), m.begin(), m.end());
+  }
+  check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+  from.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int r = 0; r < n; ++r) {
+    const auto ru = static_cast<std::size_t>(r);
+    if (from[ru] + static_cast<std::size_t>(rc[ru]) > static_cast<std::size_t>(INT_MAX))
+      throw SimulationError("all_to_all: more than 2^31 bytes to receive in one exchange");
+    rd[ru] = static_cast<int>(from[ru]);
+    from[ru + 1] = from[ru] + static_cast<std::size_t>(rc[ru]);
+  }
+  std::vector<std::byte> recv(from.back());
+  // a zero-length vector's data() may be null; MPI wants a valid pointer either way
+  std::byte dummy{};
+  check(MPI_Alltoallv(send.empty() ? &dummy : send.data(), sc.data(), sd.data(), MPI_BYTE,
+                      recv.empty() ? &dummy : recv.data(), rc.data(), rd.data(), MPI_BYTE, comm),
+        "MPI_Alltoallv");
+  return recv;
+}
+
+namespace detail {
+inline void put_count(std::vector<std::byte>& m, std::int64_t c) {
+  const std::size_t o = m.size();
+  m.resize(o + sizeof c);
+  std::memcpy(m.data() + o, &c, sizeof c);
+}
+inline std::int64_t get_count(const std::byte*& in, const std::byte* end) {
+  std::int64_t c = 0;
+  if (end - in < static_cast<std::ptrdiff_t>(sizeof c))
+    throw FormatError("mpi exchange: a message ends before its item count");
+  std::memcpy(&c, in, sizeof c);
+  in += sizeof c;
+  if (c < 0) throw FormatError("mpi exchange: a message gives a negative item count");
+  return c;
+}
+/// The permutation that sorts a store by global id.
+template <class S>
+std::vector<index_t> id_order(const ParticleStore<S>& p) {
+  std::vector<index_t> perm(static_cast<std::size_t>(p.size()));
+  std::iota(perm.begin(), perm.end(), index_t{0});
+  std::sort(perm.begin(), perm.end(), [&](index_t a, index_t b) {
+    return p.id[static_cast<std::size_t>(a)] < p.id[static_cast<std::size_t>(b)];
+  });
+  return perm;
+}
+template <class S>
+Vec3<double> position(const ParticleStore<S>& p, index_t i) {
+  return p.x.col(i).template cast<double>();
+}
+/// Sends the items lists[r] of p (every field) to rank r, each list as one message (its item
+/// count, then field::pack's bytes); returns what arrived, as all_to_all. Collective.
+template <class S>
+std::vector<std::byte> send_items(const ParticleStore<S>& p,
+                                  const std::vector<std::vector<index_t>>& lists,
+                                  std::vector<std::size_t>& from, Traffic& t, MPI_Comm comm) {
+  std::vector<std::vector<std::byte>> out(lists.size());
+  for (std::size_t r = 0; r < lists.size(); ++r) {
+    const auto& g = lists[r];
+    if (g.empty()) continue;
+    put_count(out[r], static_cast<std::int64_t>(g.size()));
+    field::pack(p, g, out[r]);
+    t.items_sent += static_cast<std::int64_t>(g.size());
+    t.bytes_sent += static_cast<std::int64_t>(out[r].size());
+    ++t.messages_sent;
+  }
+  return all_to_all(out, from, comm);
+}
+/// Appends every message of `recv` (item count, then field::pack bytes) to p, which holds n.
+template <class S>
+void unpack_all(ParticleStore<S>& p, const std::vector<std::byte>& recv,
+                const std::vector<std::size_t>& from, Traffic& t) {
+  const std::size_t nr = from.size() - 1;
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (from[r + 1] == from[r]) continue;
+    const std::byte* in = recv.data() + from[r];
+    const std::byte* end = recv.data() + from[r + 1];
+    const auto c = static_cast<std::size_t>(get_count(in, end));
+    field::unpack_append(p, static_cast<std::size_t>(p.size()), c, in, end);
+    if (in != end) throw FormatError("mpi exchange: a message has bytes past its items");
+    t.items_received += static_cast<std::int64_t>(c);
+  }
+  t.bytes_received += static_cast<std::int64_t>(recv.size());
+  if (!p.orientation.empty()) p.set_orientation_flag(true);
+}
+}  // namespace detail
+
+/// Sends every particle of p that rank d.owner(x) does not own here to its owner, with all its
+/// fields, and takes in those sent here; then sorts p by global id. Collective. Every rank
+/// must store orientations or none must.
+template <class S>
+Traffic migrate(ParticleStore<S>& p, const domain::Decomposition& d, MPI_Comm comm) {
+  const int me = rank_of(comm), n = size_of(comm);
+  if (d.ranks() != n)
+    throw InputError("migrate: the decomposition has " + std::to_string(d.ranks()) +
+                     " sub-domains for " + std::to_string(n) + " ranks");
+  std::vector<std::vector<index_t>> go(static_cast<std::size_t>(n));
+  std::vector<index_t> keep;
+  for (index_t i = 0; i < p.size(); ++i) {
+    const int o = d.owner(detail::position(p, i));
+    (o == me ? keep : go[static_cast<std::size_t>(o)]).push_back(i);
+  }
+  Traffic t;
+  std::vector<std::size_t> from;
+  const auto recv = detail::send_items(p, go, from, t, comm);
+  field::select(p, keep, static_cast<std::size_t>(p.size()));
+  detail::unpack_all(p, recv, from, t);
+  p.permute(detail::id_order(p));
+  // the id counter: the largest over all ranks, so ids given later stay unique
+  long long next = p.next_id(), all = 0;
+  for (const id_t id : p.id) next = std::max(next, static_cast<long long>(id) + 1);
+  check(MPI_Allreduce(&next, &all, 1, MPI_LONG_LONG, MPI_MAX, comm), "MPI_Allreduce");
+  p.set_next_id(all);
+  return t;
+}
+
+/// A rank's ghosts: every particle owned by another rank whose centre lies within `width` of
+/// this rank's sub-domain, sorted by global id. build() chooses them (at a neighbour-list
+/// rebuild: the width must cover what HaloNeeds asks, domain::check_halo); refresh() brings
+/// their state fields (position, velocity, spin) up to date in every step after that.
+template <class S>
+class Halo {
+ public:
+  ParticleStore<S> ghosts;
+
+  /// Chooses and receives the ghosts of the owned particles p. Collective.
+  Traffic build(const ParticleStore<S>& p, const domain::Decomposition& d, double width,
+                MPI_Comm comm) {
+    const int me = rank_of(comm), n = size_of(comm);
+    if (d.ranks() != n)
+      throw InputError("Halo::build: the decomposition has " + std::to_string(d.ranks()) +
+                       " sub-domains for " + std::to_string(n) + " ranks");
+    if (!(width >= 0) || !std::isfinite(width))
+      throw InputError("Halo::build: width = " + std::to_string(width) + ", must be >= 0");
+    comm_ = comm;
+    send_.assign(static_cast<std::size_t>(n), {});
+    std::vector<int> near;
+    for (index_t i = 0; i < p.size(); ++i) {
+      near.clear();
+      d.within(detail::position(p, i), width, near);
+      for (const int r : near)
+        if (r != me) send_[static_cast<std::size_t>(r)].push_back(i);
+    }
+    Traffic t;
+    std::vector<std::size_t> from;
+    const auto recv = detail::send_items(p, send_, from, t, comm);
+    ghosts = ParticleStore<S>{};
+    detail::unpack_all(ghosts, recv, from, t);
+    // arrival position -> place in id order, for refresh()
+    const auto perm = detail::id_order(ghosts);
+    place_.assign(perm.size(), 0);
+    for (std::size_t k = 0; k < perm.size(); ++k)
+      place_[static_cast<std::size_t>(perm[k])] = static_cast<index_t>(k);
+    ghosts.permute(perm);
+    return t;
+  }
+
+  /// Sends the state fields of the particles build() chose to the same ranks again, and writes
+  /// what arrives into the ghosts (p: the same owned particles, moved). Collective.
+  Traffic refresh(const ParticleStore<S>& p) {
+    const int n = size_of(comm_);
+    Traffic t;
+    std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      const auto& g = send_[static_cast<std::size_t>(r)];
+      if (g.empty()) continue;
+      auto& m = out[static_cast<std::size_t>(r)];
+      m.resize(g.size() * state_bytes);
+      std::byte* o = m.data();
+      for (const index_t i : g)
+        for (const Mat3X<S>* f : {&p.x, &p.v, &p.omega}) {
+          std::memcpy(o, f->col(i).data(), 3 * sizeof(S));
+          o += 3 * sizeof(S);
+        }
+      t.items_sent += static_cast<std::int64_t>(g.size());
+      t.bytes_sent += static_cast<std::int64_t>(m.size());
+      ++t.messages_sent;
+    }
+    std::vector<std::size_t> from;
+    const auto recv = all_to_all(out, from, comm_);
+    if (recv.size() != place_.size() * state_bytes)
+      throw SimulationError("Halo::refresh: " + std::to_string(recv.size()) +
+                            " bytes arrived for " + std::to_string(place_.size()) +
+                            " ghosts (build() and refresh() disagree on the particles)");
+    const std::byte* in = recv.data();
+    for (const index_t k : place_)
+      for (Mat3X<S>* f : {&ghosts.x, &ghosts.v, &ghosts.omega}) {
+        std::memcpy(f->col(k).data(), in, 3 * sizeof(S));
+        in += 3 * sizeof(S);
+      }
+    t.items_received = static_cast<std::int64_t>(place_.size());
+    t.bytes_received = static_cast<std::int64_t>(recv.size());
+    return t;
+  }
+
+ private:
+  static constexpr std::size_t state_bytes = 9 * sizeof(S);  // x, v, omega
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  std::vector<std::vector<index_t>> send_;
+  std::vector<index_t> place_;
+};
+
+}  // namespace icedem::mpi
