@@ -61,6 +61,12 @@ struct Traffic {
   std::int64_t items_sent = 0, items_received = 0;
   std::int64_t bytes_sent = 0, bytes_received = 0;
   int messages_sent = 0;  ///< ranks this one sent a non-empty message to
+  Traffic& operator+=(const Traffic& o) {
+    items_sent += o.items_sent, items_received += o.items_received;
+    bytes_sent += o.bytes_sent, bytes_received += o.bytes_received;
+    messages_sent += o.messages_sent;
+    return *this;
+  }
 };
 
 /// Sends out[r] to rank r and returns what every rank sent here, concatenated in rank order;
@@ -188,6 +194,11 @@ Traffic migrate(ParticleStore<S>& p, const domain::Decomposition& d, MPI_Comm co
   field::select(p, keep, static_cast<std::size_t>(p.size()));
   detail::unpack_all(p, recv, from, t);
   p.permute(detail::id_order(p));
+  const auto twice = std::adjacent_find(p.id.begin(), p.id.end());
+  if (twice != p.id.end())
+    throw SimulationError("migrate: particle " + std::to_string(*twice) +
+                          " is held twice on rank " + std::to_string(me) +
+                          " (two ranks held it before the migration)");
   // the id counter: the largest over all ranks, so ids given later stay unique
   long long next = p.next_id(), all = 0;
   for (const id_t id : p.id) next = std::max(next, static_cast<long long>(id) + 1);
