@@ -19,19 +19,13 @@
 #include <utility>
 #include <vector>
 
+#include "collective_check.hpp"
+
 using namespace icedem;
+using mpi_check::expect, mpi_check::me, mpi_check::nranks;
 using gid = icedem::id_t;  // (POSIX has an id_t of its own)
 
 namespace {
-int failures = 0, me = 0, nranks = 1;
-
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    ++failures;
-    if (failures <= 20) std::fprintf(stderr, "rank %d: FAILED: %s\n", me, what.c_str());
-  }
-}
-
 using Bond = ParallelBond<double, MohrCoulomb<double>>;
 using Store = Bond::store_type;
 using Sim = Simulation<double, NoContact<double>, Bond, NoBroadphase>;
@@ -138,9 +132,7 @@ void check_round(const std::string& what, const ParticleStore<double>& ref, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  MPI_Comm_rank(MPI_COMM_WORLD, &me);
-  MPI_Comm_size(MPI_COMM_WORLD, &nranks);
+  mpi_check::start(argc, argv);
   const MPI_Comm comm = MPI_COMM_WORLD;
   int threw_thin = 0;
   try {
@@ -263,10 +255,5 @@ int main(int argc, char** argv) {
   int threw_any = 0;
   MPI_Allreduce(&threw_thin, &threw_any, 1, MPI_INT, MPI_SUM, comm);
   expect(nranks == 1 || threw_any > 0, "a halo thinner than a bond was not refused");
-  int all_f = 0;
-  MPI_Allreduce(&failures, &all_f, 1, MPI_INT, MPI_SUM, comm);
-  if (me == 0)
-    std::printf("%s: %d failed checks on %d ranks\n", all_f ? "FAILED" : "passed", all_f, nranks);
-  MPI_Finalize();
-  return all_f ? 1 : 0;
+  return mpi_check::finish();
 }

@@ -16,18 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "collective_check.hpp"
+
 using namespace icedem;
+using mpi_check::expect, mpi_check::me, mpi_check::nranks;
 
 namespace {
-int failures = 0, me = 0, nranks = 1;
-
-void expect(bool ok, const std::string& what) {
-  if (!ok) {
-    ++failures;
-    if (failures <= 20) std::fprintf(stderr, "rank %d: FAILED: %s\n", me, what.c_str());
-  }
-}
-
 template <class V>
 bool same_bits(const V* a, const V* b, std::size_t n) {
   return std::memcmp(a, b, n * sizeof(V)) == 0;
@@ -108,9 +102,7 @@ void follow(ParticleStore<double>& loc, const ParticleStore<double>& ref) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  MPI_Comm_rank(MPI_COMM_WORLD, &me);
-  MPI_Comm_size(MPI_COMM_WORLD, &nranks);
+  mpi_check::start(argc, argv);
   const MPI_Comm comm = MPI_COMM_WORLD;
   try {
     const int n = 3000;
@@ -206,10 +198,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rank %d: exception: %s\n", me, e.what());
     MPI_Abort(comm, 3);
   }
-  int all = 0;
-  MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, comm);
-  if (me == 0)
-    std::printf("%s: %d failed checks on %d ranks\n", all ? "FAILED" : "passed", all, nranks);
-  MPI_Finalize();
-  return all ? 1 : 0;
+  return mpi_check::finish();
 }
