@@ -13,3 +13,11 @@ foreach(src IN LISTS _icedem_bench_sources)
   endif()
   icedem_target_warnings(${tgt})
 endforeach()
+
+# The MPI layer's scaling program (a plain MPI program timed with MPI_Wtime: Google Benchmark
+# does not run under mpirun), where icedem::mpi exists.
+if(TARGET icedem::mpi)
+  add_executable(bench_mpi_bonded_block mpi/bonded_block.cpp)
+  target_link_libraries(bench_mpi_bonded_block PRIVATE icedem::mpi)
+  icedem_target_warnings(bench_mpi_bonded_block)
+endif()

@@ -1,10 +1,43 @@
 #pragma once
-// Scenes shared by the robustness tests (unit/test_checkpoint.cpp, regression/test_stability.cpp)
-// and the structure tests (unit/geometry/test_structure.cpp, test_mount.cpp).
+// Scenes shared by the robustness tests (unit/test_checkpoint.cpp, regression/test_stability.cpp),
+// the structure tests (unit/geometry/test_structure.cpp, test_mount.cpp) and the loaded bonded
+// blocks of the bond-order, resume and MPI tests.
 #include <icedem/packing.hpp>
 #include <icedem/simulation.hpp>
 
 namespace icedem::scenes {
+
+/// A simple cubic packing of spheres of d = 0.1 m filling `size`, with random velocities in
+/// +-vmax (plus drift_x along x) and spins in +-wmax, seeded: once bonded, its bonds carry loads.
+inline ParticleStore<double> moving_block(const Vec3<double>& size, std::uint64_t seed,
+                                          double vmax = 0.05, double wmax = 1.0,
+                                          double drift_x = 0) {
+  pack::BoxSpec spec;
+  spec.size = size;
+  spec.diameter = 0.1;
+  const auto pk = pack::box<double>(spec);
+  ParticleStore<double> p;
+  p.append(pk.positions, pk.radii, 920.0);
+  Rng rng(seed);
+  for (index_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      p.v(k, i) = rng.uniform(-vmax, vmax) + (k == 0 ? drift_x : 0.0);
+      p.omega(k, i) = rng.uniform(-wmax, wmax);
+    }
+  return p;
+}
+
+/// The parallel bond of those blocks: K_n = 1e8 N/m a bond (the benchmark plate's), k_n / k_s
+/// = 4, Mohr-Coulomb tensile and shear strengths `strength` [Pa].
+inline ParallelBond<double, MohrCoulomb<double>> block_bond(double strength) {
+  ParallelBondParams bp;
+  bp.kn_per_area = 1e8 / (pi * 0.05 * 0.05);
+  bp.stiffness_ratio = 4;
+  MohrCoulomb<double>::params mp;
+  mp.tensile_strength = strength;
+  mp.shear_strength = strength;
+  return {bp, MohrCoulomb<double>(mp)};
+}
 
 /// A frictionless, undamped linear contact of normal stiffness kn (no tangential spring).
 inline LinearContact<double> elastic_linear(double kn) {

@@ -7,11 +7,13 @@
 // owner of its lower-id end, its fields equal to the reference bit for bit, its ends resolved to
 // the right particles (owned or ghost). Hard cases: a row of bonds lying exactly on a cut face;
 // bonds broken across a face in the round they migrate; the whole cluster in one sub-domain
-// (ranks with nothing); a halo thinner than a bond, refused by name.
+// (ranks with nothing); a halo thinner than a bond, refused by name. The state hash of the
+// gathered particles and bonds equals the reference's in every round.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <icedem/mpi/bonds.hpp>
+#include <icedem/mpi/gather.hpp>
 #include <icedem/packing.hpp>
 #include <icedem/simulation.hpp>
 #include <map>
@@ -19,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "../common/scenes.hpp"
 #include "collective_check.hpp"
 
 using namespace icedem;
@@ -32,15 +35,7 @@ using Sim = Simulation<double, NoContact<double>, Bond, NoBroadphase>;
 
 /// The cluster, its bonds loaded with values that differ per bond.
 std::pair<ParticleStore<double>, Store> cluster() {
-  pack::BoxSpec spec;
-  spec.size = {1.2, 1.2, 0.2};
-  spec.diameter = 0.1;
-  const auto pk = pack::box<double>(spec);
-  ParticleStore<double> p;
-  p.append(pk.positions, pk.radii, 920.0);
-  ParallelBondParams bp;
-  bp.kn_per_area = 1e8 / (pi * 0.05 * 0.05);
-  Sim sim(std::move(p), {}, {bp, MohrCoulomb<double>(MohrCoulomb<double>::params{})});
+  Sim sim(scenes::moving_block({1.2, 1.2, 0.2}, 1, 0.0, 0.0), {}, scenes::block_bond(1e12));
   sim.bond_touching();
   sim.initialize();
   Store s = sim.bonds();
@@ -162,16 +157,7 @@ int main(int argc, char** argv) {
       for (index_t i = 0; i < ref.size(); ++i) on += ref.x(axis, i) == cut;
       expect(on >= 24, "particles on the face: " + std::to_string(on));
     }
-    ParticleStore<double> loc;  // a round-robin share to start from; migrate sorts it out
-    {
-      std::vector<index_t> mine;
-      for (index_t i = 0; i < ref.size(); ++i)
-        if (i % nranks == me) mine.push_back(i);
-      std::vector<std::byte> m;
-      field::pack(ref, mine, m);
-      const std::byte* in = m.data();
-      field::unpack_append(loc, 0, mine.size(), in, m.data() + m.size());
-    }
+    auto loc = mpi_check::round_robin(ref);  // a share to start from; migrate sorts it out
     {
       // own_bonds picks this rank's share from the replicated list
       auto own = mpi::own_bonds(all, ref, d, me);
@@ -223,6 +209,11 @@ int main(int argc, char** argv) {
       halo.build(loc, d, h, comm);
       mpi::resolve(bonds, loc, halo.ghosts, h, me);
       check_round("round " + std::to_string(r), ref, all, which, d, loc, bonds, halo.ghosts);
+      // the gathered state hashes as the reference does, on every rank count
+      const auto whole = mpi::own_bonds(all, ref, domain::Decomposition{}, 0);
+      const std::uint64_t want = field::hash(whole.store, field::hash(ref, 1469598103934665603ull));
+      expect(mpi::state_hash(loc, bonds, comm) == want,
+             "round " + std::to_string(r) + ": state hash");
     }
     int empty = loc.size() == 0, empties = 0;
     MPI_Allreduce(&empty, &empties, 1, MPI_INT, MPI_SUM, comm);

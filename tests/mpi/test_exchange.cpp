@@ -110,17 +110,7 @@ int main(int argc, char** argv) {
     const auto d = domain::Decomposition::rcb(ref.x, nranks);
 
     // 1. a round-robin scatter in reverse order migrates to the owners, sorted by id
-    ParticleStore<double> loc;
-    {
-      std::vector<index_t> mine;
-      for (index_t i = n - 1; i >= 0; --i)
-        if (i % nranks == me) mine.push_back(i);
-      std::vector<std::byte> m;
-      field::pack(ref, mine, m);
-      const std::byte* in = m.data();
-      field::unpack_append(loc, 0, mine.size(), in, m.data() + m.size());
-      loc.set_orientation_flag(true);
-    }
+    auto loc = mpi_check::round_robin(ref, true);
     const auto t1 = mpi::migrate(loc, d, comm);
     holds_exactly(loc, owned_by(ref, d, me), ref, "first migration");
     expect(loc.next_id() == n, "next id after migration = " + std::to_string(loc.next_id()));

@@ -7,6 +7,8 @@
 #include <icedem/packing.hpp>
 #include <icedem/simulation.hpp>
 
+#include "../common/scenes.hpp"
+
 using namespace icedem;
 
 namespace {
@@ -16,27 +18,10 @@ using Sim = Simulation<double, NoContact<double>, Bond, NoBroadphase>;
 /// A bonded simple cubic block of side^3 spheres (d = 0.1 m) with random velocities and spins
 /// (seeded), bonds of strength `strength` [Pa].
 Sim block(int side, double strength, BondSumOrder order) {
-  pack::BoxSpec spec;
-  spec.size = {0.1 * side, 0.1 * side, 0.1 * side};
-  spec.diameter = 0.1;
-  const auto pk = pack::box<double>(spec);
-  ParticleStore<double> p;
-  p.append(pk.positions, pk.radii, 920.0);
-  Rng rng(5);
-  for (index_t i = 0; i < p.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      p.v(k, i) = rng.uniform(-0.05, 0.05);
-      p.omega(k, i) = rng.uniform(-1.0, 1.0);
-    }
-  ParallelBondParams bp;
-  bp.kn_per_area = 1e8 / (pi * 0.05 * 0.05);
-  bp.stiffness_ratio = 4;
-  MohrCoulomb<double>::params mp;
-  mp.tensile_strength = strength;
-  mp.shear_strength = strength;
+  auto p = scenes::moving_block(Vec3<double>::Constant(0.1 * side), 5);
   SimulationOptions opt;
   opt.bond_sum_order = order;
-  Sim sim(std::move(p), {}, {bp, MohrCoulomb<double>(mp)}, {}, {}, {}, {}, opt);
+  Sim sim(std::move(p), {}, scenes::block_bond(strength), {}, {}, {}, {}, opt);
   sim.bond_touching();
   sim.initialize();
   return sim;

@@ -38,8 +38,9 @@ index_t find_id(const ParticleStore<S>& p, id_t id) {
   const auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
   return it != p.id.end() && *it == id ? static_cast<index_t>(it - p.id.begin()) : index_t{-1};
 }
+/// Sorts the bonds by (ga, gb); returns the permutation (new k holds old perm[k]).
 template <class BS>
-void sort_bonds(RankBonds<BS>& r) {
+std::vector<index_t> sort_bonds(RankBonds<BS>& r) {
   std::vector<index_t> perm(r.ga.size());
   std::iota(perm.begin(), perm.end(), index_t{0});
   std::sort(perm.begin(), perm.end(), [&](index_t x, index_t y) {
@@ -52,6 +53,74 @@ void sort_bonds(RankBonds<BS>& r) {
     a[k] = r.ga[static_cast<std::size_t>(perm[k])], b[k] = r.gb[static_cast<std::size_t>(perm[k])];
   r.ga = std::move(a);
   r.gb = std::move(b);
+  return perm;
+}
+/// sort_bonds, and a per-bond vector along with them.
+template <class BS, class T>
+void sort_bonds_with(RankBonds<BS>& r, std::vector<T>& along) {
+  const auto perm = sort_bonds(r);
+  std::vector<T> t(perm.size());
+  for (std::size_t k = 0; k < perm.size(); ++k) t[k] = along[static_cast<std::size_t>(perm[k])];
+  along = std::move(t);
+}
+}  // namespace detail
+
+namespace detail {
+/// Appends one message of bonds to m: the count, the two global ids of each, then the store's
+/// fields (field::pack).
+template <class BS>
+void pack_bonds(const RankBonds<BS>& b, const std::vector<index_t>& items,
+                std::vector<std::byte>& m) {
+  put_count(m, static_cast<std::int64_t>(items.size()));
+  for (const index_t k : items)
+    for (const id_t id : {b.ga[static_cast<std::size_t>(k)], b.gb[static_cast<std::size_t>(k)]}) {
+      const std::size_t o = m.size();
+      m.resize(o + sizeof id);
+      std::memcpy(m.data() + o, &id, sizeof id);
+    }
+  field::pack(b.store, items, m);
+}
+/// Appends the bonds of one message [in, end) that pack_bonds wrote to `into`; returns their
+/// number.
+template <class BS>
+std::size_t unpack_bonds(RankBonds<BS>& into, const std::byte* in, const std::byte* end) {
+  const auto c = static_cast<std::size_t>(get_count(in, end));
+  if (static_cast<std::size_t>(end - in) < 2 * c * sizeof(id_t))
+    throw FormatError("mpi bonds: a bond message ends inside its ids");
+  for (std::size_t k = 0; k < c; ++k) {
+    id_t x = 0, y = 0;
+    std::memcpy(&x, in, sizeof x);
+    std::memcpy(&y, in + sizeof x, sizeof y);
+    in += 2 * sizeof x;
+    into.ga.push_back(x), into.gb.push_back(y);
+  }
+  field::unpack_append(into.store, into.ga.size() - c, c, in, end);
+  if (in != end) throw FormatError("mpi bonds: a bond message has bytes past its items");
+  return c;
+}
+/// Sends the bonds lists[r] of `b` (both global ids and every field of the store) to rank r
+/// and appends what arrives to `into`, in rank order (unsorted). Collective.
+template <class BS>
+void send_bonds(const RankBonds<BS>& b, const std::vector<std::vector<index_t>>& lists,
+                RankBonds<BS>& into, Traffic& t, MPI_Comm comm) {
+  std::vector<std::vector<std::byte>> out(lists.size());
+  for (std::size_t r = 0; r < lists.size(); ++r) {
+    const auto& g = lists[r];
+    if (g.empty()) continue;
+    auto& m = out[r];
+    pack_bonds(b, g, m);
+    t.items_sent += static_cast<std::int64_t>(g.size());
+    t.bytes_sent += static_cast<std::int64_t>(m.size());
+    ++t.messages_sent;
+  }
+  std::vector<std::size_t> from;
+  const auto recv = all_to_all(out, from, comm);
+  for (std::size_t r = 0; r + 1 < from.size(); ++r) {
+    if (from[r + 1] == from[r]) continue;
+    t.items_received += static_cast<std::int64_t>(
+        unpack_bonds(into, recv.data() + from[r], recv.data() + from[r + 1]));
+  }
+  t.bytes_received += static_cast<std::int64_t>(recv.size());
 }
 }  // namespace detail
 
@@ -102,55 +171,15 @@ Traffic migrate(ParticleStore<S>& p, RankBonds<BS>& bonds, const domain::Decompo
     const int o = d.owner(detail::position(p, i));
     (o == me ? keep : go[static_cast<std::size_t>(o)]).push_back(k);
   }
-  // a bond's message: the item count, both ids per bond, then the store's fields
-  std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(n));
-  Traffic t;
-  for (std::size_t r = 0; r < go.size(); ++r) {
-    const auto& g = go[r];
-    if (g.empty()) continue;
-    auto& m = out[r];
-    detail::put_count(m, static_cast<std::int64_t>(g.size()));
-    for (const index_t k : g)
-      for (const id_t id :
-           {bonds.ga[static_cast<std::size_t>(k)], bonds.gb[static_cast<std::size_t>(k)]}) {
-        const std::size_t o = m.size();
-        m.resize(o + sizeof id);
-        std::memcpy(m.data() + o, &id, sizeof id);
-      }
-    field::pack(bonds.store, g, m);
-    t.items_sent += static_cast<std::int64_t>(g.size());
-    t.bytes_sent += static_cast<std::int64_t>(m.size());
-    ++t.messages_sent;
-  }
-  std::vector<std::size_t> from;
-  const auto recv = all_to_all(out, from, comm);
-  const auto m0 = static_cast<std::size_t>(bonds.size());
-  field::select(bonds.store, keep, m0);
-  std::vector<id_t> ga, gb;
+  RankBonds<BS> kept;
+  kept.store = bonds.store;
+  field::select(kept.store, keep, static_cast<std::size_t>(bonds.size()));
   for (const index_t k : keep)
-    ga.push_back(bonds.ga[static_cast<std::size_t>(k)]),
-        gb.push_back(bonds.gb[static_cast<std::size_t>(k)]);
-  for (std::size_t r = 0; r + 1 < from.size(); ++r) {
-    if (from[r + 1] == from[r]) continue;
-    const std::byte* in = recv.data() + from[r];
-    const std::byte* end = recv.data() + from[r + 1];
-    const auto c = static_cast<std::size_t>(detail::get_count(in, end));
-    if (static_cast<std::size_t>(end - in) < 2 * c * sizeof(id_t))
-      throw FormatError("mpi migrate: a bond message ends inside its ids");
-    for (std::size_t k = 0; k < c; ++k) {
-      id_t x = 0, y = 0;
-      std::memcpy(&x, in, sizeof x);
-      std::memcpy(&y, in + sizeof x, sizeof y);
-      in += 2 * sizeof x;
-      ga.push_back(x), gb.push_back(y);
-    }
-    field::unpack_append(bonds.store, ga.size() - c, c, in, end);
-    if (in != end) throw FormatError("mpi migrate: a bond message has bytes past its items");
-    t.items_received += static_cast<std::int64_t>(c);
-  }
-  t.bytes_received += static_cast<std::int64_t>(recv.size());
-  bonds.ga = std::move(ga);
-  bonds.gb = std::move(gb);
+    kept.ga.push_back(bonds.ga[static_cast<std::size_t>(k)]),
+        kept.gb.push_back(bonds.gb[static_cast<std::size_t>(k)]);
+  Traffic t;
+  detail::send_bonds(bonds, go, kept, t, comm);
+  bonds = std::move(kept);
   detail::sort_bonds(bonds);
   t += mpi::migrate(p, d, comm);
   return t;

@@ -250,7 +250,12 @@ class Halo {
 
   /// Sends the state fields of the particles build() chose to the same ranks again, and writes
   /// what arrives into the ghosts (p: the same owned particles, moved). Collective.
-  Traffic refresh(const ParticleStore<S>& p) {
+  Traffic refresh(const ParticleStore<S>& p) { return refresh(p, nullptr, ghosts, nullptr); }
+  /// refresh() from and into other stores: owned particle i of build() is read from
+  /// src at src_at[i] (null: at i), ghost k is written into dst at dst_at[k] (null: at k); src
+  /// and dst may be the same store (a rank's owned particles and ghosts side by side).
+  Traffic refresh(const ParticleStore<S>& src, const index_t* src_at, ParticleStore<S>& dst,
+                  const index_t* dst_at) {
     const int n = size_of(comm_);
     Traffic t;
     std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(n));
@@ -260,11 +265,13 @@ class Halo {
       auto& m = out[static_cast<std::size_t>(r)];
       m.resize(g.size() * state_bytes);
       std::byte* o = m.data();
-      for (const index_t i : g)
-        for (const Mat3X<S>* f : {&p.x, &p.v, &p.omega}) {
+      for (const index_t i0 : g) {
+        const index_t i = src_at ? src_at[i0] : i0;
+        for (const Mat3X<S>* f : {&src.x, &src.v, &src.omega}) {
           std::memcpy(o, f->col(i).data(), 3 * sizeof(S));
           o += 3 * sizeof(S);
         }
+      }
       t.items_sent += static_cast<std::int64_t>(g.size());
       t.bytes_sent += static_cast<std::int64_t>(m.size());
       ++t.messages_sent;
@@ -276,11 +283,13 @@ class Halo {
                             " bytes arrived for " + std::to_string(place_.size()) +
                             " ghosts (build() and refresh() disagree on the particles)");
     const std::byte* in = recv.data();
-    for (const index_t k : place_)
-      for (Mat3X<S>* f : {&ghosts.x, &ghosts.v, &ghosts.omega}) {
+    for (const index_t k0 : place_) {
+      const index_t k = dst_at ? dst_at[k0] : k0;
+      for (Mat3X<S>* f : {&dst.x, &dst.v, &dst.omega}) {
         std::memcpy(f->col(k).data(), in, 3 * sizeof(S));
         in += 3 * sizeof(S);
       }
+    }
     t.items_received = static_cast<std::int64_t>(place_.size());
     t.bytes_received = static_cast<std::int64_t>(recv.size());
     return t;

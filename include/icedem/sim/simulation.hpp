@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -241,6 +242,16 @@ class Simulation {
   /// True once initialize() ran (or a checkpoint restored an initialized state).
   [[nodiscard]] bool initialized() const { return initialized_; }
   void initialize();
+  /// initialize() for a state whose f and torque are already the loads of its last step (a
+  /// distributed run's rank re-assembled after a migration, mpi/bonded_run.hpp): the topology
+  /// and the broadphase are prepared, the loads are not recomputed, so the next step continues
+  /// as if it had never stopped.
+  void initialize_with_loads();
+  /// Called in every step after the first half of the integration (the drift) and before the
+  /// loads, with the particle store: where a distributed run brings its ghosts up to date
+  /// (mpi/bonded_run.hpp). Empty: nothing is called. Velocity Verlet only (a staggered scheme
+  /// would need it at its starting half kick too): refused for the others.
+  void set_before_loads(std::function<void(ParticleStore<S>&)> f);
 
   // ---------------------------------------------------------------- results
   /// Energy ledger with the state functions evaluated now.
@@ -482,6 +493,7 @@ class Simulation {
   EnergyLedger ledger_;
   Mat3X<S> x_build_, vpred_;  ///< positions at the last rebuild; predicted end-of-step velocity
   std::string restored_payload_;
+  std::function<void(ParticleStore<S>&)> before_loads_;
   S skin_ = 0;
   double time_ = 0, guard_dt_ = -1;
   std::int64_t step_ = 0, rebuilds_ = 0, last_checkpoint_step_ = -1;

@@ -184,9 +184,10 @@ void ICEDEM_SIMULATION::step(S dt) {
   if (opt_.track_energy && sync) boundary_work(dt, 0.5);
   const auto r1 = integrator_.before_forces(p_, dt, damping_);  // 1. integrate, first part
   if constexpr (sync) structures_.move(dt);
-  update_broadphase();  // 2. topology / broadphase
-  compute_loads(dt);    // 3. bond, contact, structure and body-force stages
-  commit_breaks(dt);    // 4. breakage (the broken bonds' loads come off: they break now)
+  if (before_loads_) before_loads_(p_);  // a distributed run's ghosts (set_before_loads)
+  update_broadphase();                   // 2. topology / broadphase
+  compute_loads(dt);                     // 3. bond, contact, structure and body-force stages
+  commit_breaks(dt);  // 4. breakage (the broken bonds' loads come off: they break now)
   if constexpr (sync) structures_.settle(dt, ledger_);  // compliant mounts, second half
   if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
   const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
@@ -201,6 +202,25 @@ void ICEDEM_SIMULATION::initialize() {
   prepare_topology();
   update_broadphase(true);
   compute_loads(S(0));
+  structures_.start_mounts();
+  initialized_ = true;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::set_before_loads(std::function<void(ParticleStore<S>&)> f) {
+  if (f && !Integrator::synchronous_velocity)
+    throw InputError(
+        "set_before_loads: needs a synchronous-velocity integrator (velocity Verlet); this one "
+        "is " +
+        std::string(Integrator::name));
+  before_loads_ = std::move(f);
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::initialize_with_loads() {
+  check_sum_order();
+  prepare_topology();
+  update_broadphase(true);
   structures_.start_mounts();
   initialized_ = true;
 }
