@@ -186,6 +186,8 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
     get_filename_component(_name "${src}" NAME_WE)
     add_executable(icedem_mpi_${_name} "${src}")
     target_link_libraries(icedem_mpi_${_name} PRIVATE icedem::mpi)
+    target_compile_definitions(icedem_mpi_${_name} PRIVATE
+      ICEDEM_TEST_OUTPUT_DIR="${ICEDEM_TEST_OUTPUT_DIR}")
     icedem_target_warnings(icedem_mpi_${_name})
     foreach(np IN ITEMS 2 4)
       add_test(NAME mpi.${_name}.np${np}

@@ -5,7 +5,9 @@
 // break in the 400 steps. Every rank also runs the serial Simulation of the same scene
 // (by-bond sum order, bonds in id order) as the reference. The distributed state hash must
 // equal the serial one bit for bit, on 1 and on 2 threads per rank; the cut faces carry
-// hundreds of bonds computed on both sides, and breaks among them.
+// hundreds of bonds computed on both sides, and breaks among them. A checkpoint written half
+// way on all ranks restarts on rank 0 alone, on the other ranks (3 of 4) and in a serial
+// Simulation, and each reaches the same hash.
 #include <cstdio>
 #include <icedem/mpi/bonded_run.hpp>
 #include <icedem/packing.hpp>
@@ -72,6 +74,43 @@ int main(int argc, char** argv) {
         std::printf(
             "%s; %d ghosts, %lld items moved at the rebuilds, %lld refresh bytes on rank 0\n", buf,
             ghosts, all_moved, static_cast<long long>(run.refresh_traffic().bytes_sent));
+    }
+    // a checkpoint written on all ranks restarts on 1 rank and on the others (3 of 4, 1 of 2)
+    // and continues bit for bit: the hash after 200 + 200 steps is the serial one
+    set_threads(1);
+    {
+      const std::string path =
+          std::string(ICEDEM_TEST_OUTPUT_DIR) + "/bonded_run_np" + std::to_string(nranks) + ".ickp";
+      mpi::BondedRun<Sim> run(mpi_check::round_robin(p), mpi::own_bonds(all, p, d, me), make, d,
+                              needs.width(), needs, 50, comm);
+      run.run(steps / 2, dt);
+      run.save_checkpoint(path);
+      run.run(steps - steps / 2, dt);
+      const auto h_whole = run.state_hash();
+      expect(h_whole == h_ref, "the run that wrote the checkpoint, continued");
+      if (me == 0) {  // a serial Simulation loads it and continues the same way
+        auto serial = make(ParticleStore<double>{});
+        serial.load_checkpoint(path);
+        serial.options().bond_sum_order = BondSumOrder::by_bond;
+        serial.run(steps - steps / 2, dt);
+        expect(serial.state_hash() == h_ref, "a serial Simulation restarted from the checkpoint");
+      }
+      if (nranks > 1) {
+        MPI_Comm part;
+        MPI_Comm_split(comm, me == 0 ? 0 : 1, me, &part);
+        const int np_part = mpi::size_of(part);
+        auto again = mpi::BondedRun<Sim>::from_checkpoint(
+            path, make, domain::Decomposition::rcb(p.x, np_part), needs.width(), needs, 50, part);
+        expect(again->steps() == steps / 2, "restarted at step " + std::to_string(again->steps()));
+        again->run(steps - steps / 2, dt);
+        const auto h = again->state_hash();
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "restart of a %d-rank checkpoint on %d ranks: %016llx",
+                      nranks, np_part, static_cast<unsigned long long>(h));
+        expect(h == h_ref, buf);
+        if (me <= 1) std::printf("%s\n", buf);
+        MPI_Comm_free(&part);
+      }
     }
     set_threads(max_threads());
   } catch (const std::exception& e) {

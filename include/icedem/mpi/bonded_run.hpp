@@ -18,6 +18,7 @@
 // Needs MPI (link icedem::mpi). Collective: every rank constructs it and calls run() and
 // state_hash() alike.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -48,8 +49,11 @@ class BondedRun {
   /// it holds (own_bonds); halo: the ghost width (domain::check_halo against `needs`);
   /// rebuild_every: steps between migrations (a particle may leave its sub-domain by at most
   /// what it moves in that many steps: the halo's skin must cover it).
+  /// loads_carried: the particles' f and torque are already their last step's (a restart):
+  /// they are kept, not recomputed.
   BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,
-            double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm)
+            double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
+            bool loads_carried = false)
       : owned_(std::move(owned)),
         bonds_(std::move(bonds)),
         make_(std::move(make)),
@@ -65,8 +69,64 @@ class BondedRun {
       throw InputError("BondedRun: the decomposition has " + std::to_string(d_.ranks()) +
                        " sub-domains for " + std::to_string(size_of(comm)) + " ranks");
     rebuild_t_ += mpi::migrate(owned_, d_, comm_);  // to their owners, with whom the bonds are
-    assemble(true);
+    assemble(!loads_carried);
   }
+
+  /// Restarts a run from save_checkpoint's file on this communicator's ranks, however many
+  /// wrote it: every rank reads the file, keeps what decomposition d gives it, and the run
+  /// continues bit for bit. Collective.
+  static std::unique_ptr<BondedRun> from_checkpoint(const std::filesystem::path& path, Make make,
+                                                    domain::Decomposition d, double halo,
+                                                    const domain::HaloNeeds& needs,
+                                                    std::int64_t rebuild_every, MPI_Comm comm) {
+    Sim whole = make(ParticleStore<S>{});
+    whole.load_checkpoint(path);
+    const std::string& pay = whole.restored_payload();
+    const std::string key = "BondedRun steps ";
+    if (pay.rfind(key, 0) != 0)
+      throw FormatError(path.string() + ": not a BondedRun checkpoint (its payload is '" + pay +
+                        "')");
+    const std::int64_t steps = std::stoll(pay.substr(key.size()));
+    const auto& p = whole.particles();
+    const int me = rank_of(comm);
+    std::vector<index_t> mine;
+    for (index_t i = 0; i < p.size(); ++i)
+      if (d.owner(detail::position(p, i)) == me) mine.push_back(i);
+    ParticleStore<S> owned = p;
+    field::select(owned, mine, static_cast<std::size_t>(p.size()));
+    if (!p.orientation.empty()) owned.set_orientation_flag(true);
+    auto bonds = own_bonds(whole.bonds(), p, d, me);
+    auto r = std::make_unique<BondedRun>(std::move(owned), std::move(bonds), std::move(make),
+                                         std::move(d), halo, needs, rebuild_every, comm, true);
+    r->steps_ = steps;
+    return r;
+  }
+
+  /// Writes the whole run's state as an ordinary Simulation checkpoint (docs/checkpoint.md):
+  /// gathered on rank 0, particles by id, bonds by id pair, the run's step count in its
+  /// payload; from_checkpoint restarts it on any rank count, and a serial Simulation of the
+  /// same scene can load it. The file is written atomically and complete when this returns on
+  /// any rank. Collective.
+  void save_checkpoint(const std::filesystem::path& path) {
+    harvest();
+    auto all = gather(owned_, comm_);
+    auto bonds = gather(bonds_, all, comm_);
+    if (rank_of(comm_) == 0) {
+      Sim whole = make_(std::move(all));
+      whole.bonds() = std::move(bonds.store);
+      whole.invalidate();
+      whole.options().bond_sum_order = BondSumOrder::by_bond;
+      whole.initialize_with_loads();  // a serial load continues from the carried loads too
+      const std::int64_t n = steps_;
+      whole.options().checkpoint_payload = [n] { return "BondedRun steps " + std::to_string(n); };
+      whole.save_checkpoint(path);
+    }
+    check(MPI_Barrier(comm_), "MPI_Barrier");
+  }
+
+  // the rank's Simulation calls back into this object (the ghost refresh): it stays in place
+  BondedRun(const BondedRun&) = delete;
+  BondedRun& operator=(const BondedRun&) = delete;
 
   /// Runs n steps of dt (a migration every rebuild_every steps). Collective.
   void run(std::int64_t n, S dt) {

@@ -3,6 +3,7 @@
 // (lower id, higher id)), and its state hash: the walk of Simulation::state_hash over the
 // gathered stores, so a run's hash does not depend on how many ranks held it (issue 18,
 // must-show 1; docs/distributed.md). Collective calls.
+#include <algorithm>
 #include <climits>
 #include <cstdint>
 #include <cstring>
@@ -53,11 +54,15 @@ ParticleStore<S> gather(const ParticleStore<S>& p, MPI_Comm comm) {
   field::pack(p, items, mine);
   std::vector<std::size_t> from;
   const auto bytes = detail::gather_bytes(mine, from, comm);
+  long long next = p.next_id(), most = 0;  // the id counter: the largest of any rank's
+  check(MPI_Reduce(&next, &most, 1, MPI_LONG_LONG, MPI_MAX, 0, comm), "MPI_Reduce");
   ParticleStore<S> all;
   if (rank_of(comm) != 0) return all;
   Traffic t;
   detail::unpack_all(all, bytes, from, t);
   all.permute(detail::id_order(all));
+  for (const id_t id : all.id) most = std::max(most, static_cast<long long>(id) + 1);
+  all.set_next_id(most);
   return all;
 }
 
