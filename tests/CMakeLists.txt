@@ -181,6 +181,9 @@ endif()
 # non-zero on any rank's failure.
 # ---------------------------------------------------------------------------
 file(GLOB _mpi_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp")
+# Open MPI refuses root without these (CI runs as root); its own allocations are not ours to
+# leak-check
+set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
   foreach(src IN LISTS _mpi_tests)
     get_filename_component(_name "${src}" NAME_WE)
@@ -189,14 +192,22 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
     target_compile_definitions(icedem_mpi_${_name} PRIVATE
       ICEDEM_TEST_OUTPUT_DIR="${ICEDEM_TEST_OUTPUT_DIR}")
     icedem_target_warnings(icedem_mpi_${_name})
+    if(_name STREQUAL "fault_restart")  # two mpirun calls of its own (fault_restart.cmake)
+      add_test(NAME mpi.fault_restart.kill_one_of_4_resume_on_3
+               COMMAND "${CMAKE_COMMAND}" -D "MPIEXEC=${MPIEXEC_EXECUTABLE}"
+                       -D "EXE=$<TARGET_FILE:icedem_mpi_${_name}>"
+                       -D "FILE=${ICEDEM_TEST_OUTPUT_DIR}/fault_restart.ickp"
+                       -P "${CMAKE_CURRENT_SOURCE_DIR}/mpi/fault_restart.cmake")
+      set_tests_properties(mpi.fault_restart.kill_one_of_4_resume_on_3 PROPERTIES
+        LABELS "mpi" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+      continue()
+    endif()
     foreach(np IN ITEMS 2 4)
       add_test(NAME mpi.${_name}.np${np}
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
                        ${MPIEXEC_PREFLAGS} $<TARGET_FILE:icedem_mpi_${_name}> ${MPIEXEC_POSTFLAGS})
-      # Open MPI refuses root without these (CI runs as root); its own allocations are not
-      # ours to leak-check
       set_tests_properties(mpi.${_name}.np${np} PROPERTIES LABELS "mpi" TIMEOUT 300
-        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+        ENVIRONMENT "${_mpi_env}")
     endforeach()
   endforeach()
 elseif(_mpi_tests)
