@@ -9,6 +9,7 @@
 // way on all ranks restarts on rank 0 alone, on the other ranks (3 of 4) and in a serial
 // Simulation, and each reaches the same hash.
 #include <cstdio>
+#include <cstring>
 #include <icedem/mpi/bonded_run.hpp>
 #include <icedem/packing.hpp>
 #include <icedem/simulation.hpp>
@@ -111,6 +112,20 @@ int main(int argc, char** argv) {
         if (me <= 1) std::printf("%s\n", buf);
         MPI_Comm_free(&part);
       }
+    }
+    // a halo thinner than the bonds (the caller understated the longest bond): every rank
+    // refuses, with the message of the rank that found the missing far end, and none hangs
+    if (nranks > 1) {
+      int refused = 0;
+      try {
+        const domain::HaloNeeds wrong{0.01, 0.005, 0.0};
+        mpi::BondedRun<Sim> thin(mpi_check::round_robin(p), mpi::own_bonds(all, p, d, me), make, d,
+                                 0.02, wrong, 50, comm);
+      } catch (const SimulationError& e) {
+        refused = std::strstr(e.what(), "is neither owned nor a ghost here; the halo (0.02 m)") !=
+                  nullptr;
+      }
+      expect(refused == 1, "a halo thinner than the bonds was not refused on this rank");
     }
     set_threads(max_threads());
   } catch (const std::exception& e) {

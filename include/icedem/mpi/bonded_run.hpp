@@ -239,20 +239,20 @@ class BondedRun {
     }
     // the bonds: held and copies in (ga, gb) order, ends resolved to local indices
     detail::sort_bonds_with(local, held_);
-    for (index_t k = 0; k < local.size(); ++k) {
+    std::string error;
+    for (index_t k = 0; k < local.size() && error.empty(); ++k) {
       const auto ku = static_cast<std::size_t>(k);
       const index_t i = detail::find_id(p, local.ga[ku]), j = detail::find_id(p, local.gb[ku]);
       if (i < 0 || j < 0)
-        throw SimulationError(
-            "BondedRun: bond (" + std::to_string(local.ga[ku]) + ", " +
-            std::to_string(local.gb[ku]) + ") on rank " + std::to_string(rank_of(comm_)) +
-            ": particle " + std::to_string(i < 0 ? local.ga[ku] : local.gb[ku]) +
-            " is neither owned nor a ghost here; the halo (" + domain::detail::g6(halo_w_) +
-            " m) must cover the longest bond + the contact range + the skin, and the particles "
-            "must not move further than the skin between rebuilds");
-      local.store.a[ku] = i;
-      local.store.b[ku] = j;
+        error = "BondedRun: bond (" + std::to_string(local.ga[ku]) + ", " +
+                std::to_string(local.gb[ku]) + "): particle " +
+                std::to_string(i < 0 ? local.ga[ku] : local.gb[ku]) +
+                " is neither owned nor a ghost here; the halo (" + domain::detail::g6(halo_w_) +
+                " m) must cover the longest bond + the contact range + the skin";
+      else
+        local.store.a[ku] = i, local.store.b[ku] = j;
     }
+    agree_or_throw(error, comm_);  // every rank stops, not only the one that found it
     sim_ = std::make_unique<Sim>(make_(std::move(p)));
     sim_->options().bond_sum_order = BondSumOrder::by_bond;
     sim_->options().check_timestep = false;  // ghosts are fixed: the caller checks dt whole

@@ -56,6 +56,21 @@ inline int size_of(MPI_Comm comm) {
   return n;
 }
 
+/// Collective: when any rank's `error` is not empty, every rank throws a SimulationError with
+/// the message of the lowest such rank (prefixed by its number), so that no rank is left
+/// waiting in a collective call the others have left.
+inline void agree_or_throw(const std::string& error, MPI_Comm comm) {
+  const int me = rank_of(comm);
+  int mine = error.empty() ? INT_MAX : me, first = INT_MAX;
+  check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm), "MPI_Allreduce");
+  if (first == INT_MAX) return;
+  int len = me == first ? static_cast<int>(error.size()) : 0;
+  check(MPI_Bcast(&len, 1, MPI_INT, first, comm), "MPI_Bcast");
+  std::string msg = me == first ? error : std::string(static_cast<std::size_t>(len), ' ');
+  check(MPI_Bcast(msg.data(), len, MPI_CHAR, first, comm), "MPI_Bcast");
+  throw SimulationError("rank " + std::to_string(first) + ": " + msg);
+}
+
 /// Traffic of one exchange on this rank.
 struct Traffic {
   std::int64_t items_sent = 0, items_received = 0;
