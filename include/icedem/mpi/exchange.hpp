@@ -84,6 +84,24 @@ struct Traffic {
   }
 };
 
+namespace detail {
+/// from[r] = the sum of counts[0..r) (from[n] the total) and displs[r] = from[r] as MPI's int
+/// displacements; refused when the total passes 2^31 bytes (`what` names the call).
+inline void offsets(const std::vector<int>& counts, std::vector<std::size_t>& from,
+                    std::vector<int>& displs, const char* what) {
+  const std::size_t n = counts.size();
+  from.assign(n + 1, 0);
+  displs.assign(n, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    if (from[r] + static_cast<std::size_t>(counts[r]) > static_cast<std::size_t>(INT_MAX))
+      throw SimulationError(std::string(what) +
+                            ": more than 2^31 bytes to receive in one exchange");
+    displs[r] = static_cast<int>(from[r]);
+    from[r + 1] = from[r] + static_cast<std::size_t>(counts[r]);
+  }
+}
+}  // namespace detail
+
 /// Sends out[r] to rank r and returns what every rank sent here, concatenated in rank order;
 /// from[r] is where rank r's part begins (from[size] = the total). Collective.
 inline std::vector<std::byte> all_to_all(const std::vector<std::vector<std::byte>>& out,
@@ -105,14 +123,7 @@ inline std::vector<std::byte> all_to_all(const std::vector<std::vector<std::byte
     send.insert(send.end(), m.begin(), m.end());
   }
   check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm), "MPI_Alltoall");
-  from.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (int r = 0; r < n; ++r) {
-    const auto ru = static_cast<std::size_t>(r);
-    if (from[ru] + static_cast<std::size_t>(rc[ru]) > static_cast<std::size_t>(INT_MAX))
-      throw SimulationError("all_to_all: more than 2^31 bytes to receive in one exchange");
-    rd[ru] = static_cast<int>(from[ru]);
-    from[ru + 1] = from[ru] + static_cast<std::size_t>(rc[ru]);
-  }
+  detail::offsets(rc, from, rd, "all_to_all");
   std::vector<std::byte> recv(from.back());
   // a zero-length vector's data() may be null; MPI wants a valid pointer either way
   std::byte dummy{};

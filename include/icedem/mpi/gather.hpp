@@ -26,15 +26,10 @@ inline std::vector<std::byte> gather_bytes(const std::vector<std::byte>& mine,
   int len = static_cast<int>(mine.size());
   std::vector<int> lens(static_cast<std::size_t>(n)), offs(static_cast<std::size_t>(n));
   check(MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, comm), "MPI_Gather");
-  from.assign(static_cast<std::size_t>(n) + 1, 0);
   if (me == 0)
-    for (int r = 0; r < n; ++r) {
-      const auto ru = static_cast<std::size_t>(r);
-      if (from[ru] + static_cast<std::size_t>(lens[ru]) > static_cast<std::size_t>(INT_MAX))
-        throw SimulationError("gather: more than 2^31 bytes in all");
-      offs[ru] = static_cast<int>(from[ru]);
-      from[ru + 1] = from[ru] + static_cast<std::size_t>(lens[ru]);
-    }
+    offsets(lens, from, offs, "gather");
+  else
+    from.assign(static_cast<std::size_t>(n) + 1, 0);
   std::vector<std::byte> all(me == 0 ? from.back() : 0);
   std::byte dummy{};
   check(MPI_Gatherv(mine.empty() ? &dummy : mine.data(), len, MPI_BYTE,
