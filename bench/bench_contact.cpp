@@ -11,8 +11,10 @@
 // LinearContact, NoBonds, CellList>): a simple cubic lattice at spacing d = 0.1 m of spheres of
 // radius 0.51 d (every lattice neighbour overlaps by ~2 mm), centres jittered by 0.005 d, the
 // outer shell fixed; kn 1e8, ks 2.5e7, friction 0.5, restitution 0.5; dt = 1e-5 s. One iteration
-// = one step. Arguments: {particles, threads, rebuild every step (skin 0)}. Counters:
-// per_particle_step and per_contact (time over all active contacts of the timed steps).
+// = one step. Arguments: {particles, threads, rebuild every step (skin 0), by_pair}: by_pair = 1
+// sums each particle's contacts by pair (SimulationOptions::contact_sum_order = by_pair, the
+// order of a distributed run) instead of the colour scatter. Counters: per_particle_step and
+// per_contact (time over all active contacts of the timed steps).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -91,7 +93,7 @@ BENCHMARK(BM_LinearContactKernel)
 using GranularSim =
     icedem::Simulation<double, icedem::LinearContact<double>, icedem::NoBonds, icedem::CellList>;
 
-GranularSim granular_block(std::int64_t n, bool rebuild_every_step) {
+GranularSim granular_block(std::int64_t n, bool rebuild_every_step, bool by_pair) {
   std::int64_t dims[3] = {25, 20, 20};  // 1e4
   if (n == 100000) dims[0] = 50, dims[1] = 50, dims[2] = 40;
   constexpr double d = 0.1;
@@ -115,13 +117,14 @@ GranularSim granular_block(std::int64_t n, bool rebuild_every_step) {
           p.set_fixed(k);
   icedem::SimulationOptions opt;
   if (rebuild_every_step) opt.skin = 0;
+  if (by_pair) opt.contact_sum_order = icedem::ContactSumOrder::by_pair;
   return GranularSim(std::move(p), law(0.5), {}, {}, {}, {}, {}, opt);
 }
 
 void BM_GranularStep(benchmark::State& state) {
   const std::int64_t n = state.range(0);
   icedem::set_threads(static_cast<int>(state.range(1)));
-  GranularSim sim = granular_block(n, state.range(2) != 0);
+  GranularSim sim = granular_block(n, state.range(2) != 0, state.range(3) != 0);
   const double dt = 1e-5;
   sim.check_timestep(dt);
   sim.initialize();
@@ -141,12 +144,16 @@ void BM_GranularStep(benchmark::State& state) {
       contacts / (np * static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_GranularStep)
-    ->ArgNames({"n", "threads", "skin0"})
-    ->Args({10000, 1, 0})
-    ->Args({10000, 2, 0})
-    ->Args({10000, 1, 1})
-    ->Args({100000, 1, 0})
-    ->Args({100000, 2, 0})
+    ->ArgNames({"n", "threads", "skin0", "by_pair"})
+    ->Args({10000, 1, 0, 0})
+    ->Args({10000, 2, 0, 0})
+    ->Args({10000, 1, 1, 0})
+    ->Args({100000, 1, 0, 0})
+    ->Args({100000, 2, 0, 0})
+    ->Args({10000, 1, 0, 1})
+    ->Args({10000, 2, 0, 1})
+    ->Args({100000, 1, 0, 1})
+    ->Args({100000, 2, 0, 1})
     ->UseRealTime()
     ->ComputeStatistics("min", min_of)
     ->Unit(benchmark::kMillisecond);

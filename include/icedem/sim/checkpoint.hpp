@@ -195,7 +195,8 @@ struct CheckpointIO {
     s.guard_dt_ = -1;
     s.dirty_ = true;
     s.prepare_topology();  // bond adjacency and colouring: a function of the bond list alone
-    c.recolor(s.p_.size());
+    c.prepared(s.p_.size());
+    c.keeps_bonded = s.list_keeps_bonded();  // else the by-pair order rebuilds it first
   }
 
  private:

@@ -22,6 +22,21 @@ enum class BondSumOrder {
   by_bond
 };
 
+/// The order in which a particle's contact loads are summed (sphere-sphere contacts). Both give
+/// the same bits on every thread count; they differ from each other in the last bits.
+enum class ContactSumOrder {
+  /// The active pairs coloured so that no two of a colour share a particle, scattered colour by
+  /// colour, then the pairs whose bond broke since the last rebuild in break order (a function
+  /// of the list, so of when it was rebuilt; the faster on one machine).
+  colours,
+  /// Each pair's loads into a per-pair buffer, then each particle sums its pairs in ascending
+  /// index of the other sphere, whenever the list was rebuilt and whatever else it holds: the
+  /// order a domain decomposition keeps on any rank count (docs/distributed.md). The list then
+  /// keeps the bonded pairs in reach too (inactive until their bond breaks), so a pair whose
+  /// bond breaks has its place in that order at once.
+  by_pair
+};
+
 /// Run-time options of a simulation (policies carry the physics; these carry the numerics).
 struct SimulationOptions {
   bool check_timestep = true;    ///< refuse a step above safety * dt_crit (explicit opt-out)
@@ -33,7 +48,8 @@ struct SimulationOptions {
   double guard_speed = 0;
   bool track_energy = false;  ///< keep the energy ledger's running sums (costs a little)
   bool check_finite = true;   ///< non-finite watchdog after every step
-  BondSumOrder bond_sum_order = BondSumOrder::colours;  ///< see BondSumOrder
+  BondSumOrder bond_sum_order = BondSumOrder::colours;           ///< see BondSumOrder
+  ContactSumOrder contact_sum_order = ContactSumOrder::colours;  ///< see ContactSumOrder
   /// Write a checkpoint every this many steps (0: never) to checkpoint_path, atomically, after
   /// the step has passed the watchdog: the file on disk is always the last good state.
   std::int64_t checkpoint_every = 0;

@@ -252,6 +252,16 @@ class Simulation {
   /// (mpi/bonded_run.hpp). Empty: nothing is called. Velocity Verlet only (a staggered scheme
   /// would need it at its starting half kick too): refused for the others.
   void set_before_loads(std::function<void(ParticleStore<S>&)> f);
+  /// Called in every step with whether this simulation's particles ask for a neighbour-list
+  /// rebuild; it rebuilds if f says so (a distributed run: any rank asks, all rebuild, so that
+  /// the rebuilds fall on the same steps on every rank count). Empty: its own decision.
+  void set_rebuild_vote(std::function<bool(bool)> f) { rebuild_vote_ = std::move(f); }
+  /// The tangential history of every sphere-sphere contact that has one (not zero), by pair
+  /// (i < j); set_contact_histories puts such a list into the current neighbour list (after a
+  /// re-assembly: mpi/bonded_run.hpp), refusing a pair the list lacks.
+  using PairHistory = typename detail::ContactStage<S>::PairHistory;
+  [[nodiscard]] std::vector<PairHistory> contact_histories() const { return contacts_.histories(); }
+  void set_contact_histories(const std::vector<PairHistory>& h);
 
   // ---------------------------------------------------------------- results
   /// Energy ledger with the state functions evaluated now.
@@ -343,29 +353,18 @@ class Simulation {
 
   /// Topology / broadphase: rebuild the neighbour lists and structure candidates when a
   /// particle plus a structure have moved more than half the Verlet skin since the last build.
-  void update_broadphase(bool force = false) {
-    prepare_topology();
-    if constexpr (!contacts_on) {
-      if (structures_.list.empty()) return;
-    }
-    bool need = force || need_rebuild_ || skin_ == S(0) || x_build_.cols() != p_.x.cols();
-    if (!need) {
-      const index_t n = p_.size();
-      const S mx2 = parallel_max(
-          n >= parallel_threshold, 0, n, S(0), [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
-            return S((p_.x.col(static_cast<index_t>(i)) - x_build_.col(static_cast<index_t>(i)))
-                         .squaredNorm());
-          });
-      need = std::sqrt(mx2) + structures_.moved() > S(0.5) * skin_;
-    }
-    if (need) rebuild();
-  }
+  void update_broadphase(bool force = false);
+  [[nodiscard]] bool by_pair() const { return opt_.contact_sum_order == ContactSumOrder::by_pair; }
+  /// Whether the neighbour list holds every intact bonded pair in reach of its build positions
+  /// (what the by-pair order needs of a list restored from a checkpoint).
+  [[nodiscard]] bool list_keeps_bonded() const;
   void rebuild() {
     ++rebuilds_;
     need_rebuild_ = false;
     x_build_ = p_.x;
     if constexpr (contacts_on)
-      contacts_.rebuild(bp_, p_, skin_, [&](index_t i, index_t j) { return skip_bonded(i, j); });
+      contacts_.rebuild(
+          bp_, p_, skin_, [&](index_t i, index_t j) { return skip_bonded(i, j); }, by_pair());
     structures_.rebuild(p_, skin_);
     body_topology();  // pieces turn: the faces follow the bonds' directions
   }
@@ -399,10 +398,10 @@ class Simulation {
       auto joined = [&](index_t i, index_t j) { return bonds_.intact_between(i, j); };
       if (opt_.track_energy)
         contacts_.template compute<true>(contact_, p_, vpred_, dt, pred, compress_only, joined,
-                                         ledger_);
+                                         ledger_, by_pair());
       else
         contacts_.template compute<false>(contact_, p_, vpred_, dt, pred, compress_only, joined,
-                                          ledger_);
+                                          ledger_, by_pair());
     }
     if (opt_.track_energy)
       structures_.template compute<true>(p_, vpred_, pred, dt, ledger_);
@@ -494,6 +493,7 @@ class Simulation {
   Mat3X<S> x_build_, vpred_;  ///< positions at the last rebuild; predicted end-of-step velocity
   std::string restored_payload_;
   std::function<void(ParticleStore<S>&)> before_loads_;
+  std::function<bool(bool)> rebuild_vote_;
   S skin_ = 0;
   double time_ = 0, guard_dt_ = -1;
   std::int64_t step_ = 0, rebuilds_ = 0, last_checkpoint_step_ = -1;

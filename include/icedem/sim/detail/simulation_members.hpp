@@ -245,6 +245,60 @@ EnergyLedger ICEDEM_SIMULATION::energy() const {
 }
 
 ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::update_broadphase(bool force) {
+  prepare_topology();
+  if constexpr (!contacts_on) {
+    if (structures_.list.empty()) return;
+  }
+  bool need = force || need_rebuild_ || skin_ == S(0) || x_build_.cols() != p_.x.cols();
+  if constexpr (contacts_on) need = need || (by_pair() && !contacts_.keeps_bonded);
+  if (!need) {
+    const index_t n = p_.size();
+    const S mx2 =
+        parallel_max(n >= parallel_threshold, 0, n, S(0), [&](std::int64_t i) ICEDEM_LAMBDA_INLINE {
+          return S((p_.x.col(static_cast<index_t>(i)) - x_build_.col(static_cast<index_t>(i)))
+                       .squaredNorm());
+        });
+    need = std::sqrt(mx2) + structures_.moved() > S(0.5) * skin_;
+  }
+  if (rebuild_vote_) need = rebuild_vote_(need);  // a distributed run: every rank alike
+  if (need) rebuild();
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+bool ICEDEM_SIMULATION::list_keeps_bonded() const {
+  if constexpr (!contacts_on) return true;
+  if constexpr (bonded) {
+    if (x_build_.cols() != p_.x.cols()) return false;
+    const auto& st = bonds_.store;
+    for (std::size_t k = 0; k < st.a.size(); ++k) {
+      if (!st.intact[k]) continue;
+      const index_t a = std::min(st.a[k], st.b[k]), b = std::max(st.a[k], st.b[k]);
+      const S reach = p_.radius[a] + p_.radius[b] + skin_;
+      if ((x_build_.col(b) - x_build_.col(a)).squaredNorm() < reach * reach && !contacts_.has(a, b))
+        return false;
+    }
+  }
+  return true;
+}
+
+ICEDEM_SIMULATION_TEMPLATE
+void ICEDEM_SIMULATION::set_contact_histories(const std::vector<PairHistory>& h) {
+  if constexpr (!contacts_on) {
+    if (!h.empty()) throw InputError("set_contact_histories: this simulation has no contacts");
+  } else {
+    for (const auto& c : h) {
+      const bool ok = c.i >= 0 && c.i < c.j && c.j < p_.size();
+      if (!ok || !contacts_.set_history(c.i, c.j, c.h))
+        throw InputError("set_contact_histories: the pair (" + std::to_string(c.i) + ", " +
+                         std::to_string(c.j) + ") is " +
+                         (ok ? "not in the neighbour list (out of reach)"
+                             : "not a pair i < j of particles below " + std::to_string(p_.size())));
+    }
+  }
+}
+
+ICEDEM_SIMULATION_TEMPLATE
 std::string ICEDEM_SIMULATION::checkpoint_bytes() const {
   return detail::CheckpointIO::write(*this);
 }
