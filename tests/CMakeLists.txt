@@ -182,7 +182,9 @@ endif()
 # ---------------------------------------------------------------------------
 file(GLOB _mpi_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp")
 # Open MPI refuses root without these (CI runs as root); its own allocations are not ours to
-# leak-check
+# leak-check. On 4 ranks (oversubscribed) a rank yields its core while it waits: busy-polling
+# ranks run the per-step collectives 4x slower there; on 2 ranks yielding to another process
+# costs a time slice per collective, so they poll.
 set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
   foreach(src IN LISTS _mpi_tests)
@@ -199,15 +201,19 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
                        -D "FILE=${ICEDEM_TEST_OUTPUT_DIR}/fault_restart.ickp"
                        -P "${CMAKE_CURRENT_SOURCE_DIR}/mpi/fault_restart.cmake")
       set_tests_properties(mpi.fault_restart.kill_one_of_4_resume_on_3 PROPERTIES
-        LABELS "mpi" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+        LABELS "mpi" TIMEOUT 300 ENVIRONMENT "${_mpi_env};OMPI_MCA_mpi_yield_when_idle=1")
       continue()
     endif()
     foreach(np IN ITEMS 2 4)
       add_test(NAME mpi.${_name}.np${np}
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
                        ${MPIEXEC_PREFLAGS} $<TARGET_FILE:icedem_mpi_${_name}> ${MPIEXEC_POSTFLAGS})
+      set(_env "${_mpi_env}")
+      if(np GREATER 2)
+        list(APPEND _env "OMPI_MCA_mpi_yield_when_idle=1")
+      endif()
       set_tests_properties(mpi.${_name}.np${np} PROPERTIES LABELS "mpi" TIMEOUT 300
-        ENVIRONMENT "${_mpi_env}")
+        ENVIRONMENT "${_env}")
     endforeach()
   endforeach()
 elseif(_mpi_tests)

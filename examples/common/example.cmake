@@ -2,17 +2,24 @@
 # target of the tree; built on its own it finds an installed icedem, e.g.
 #   cmake -S examples/cone_ice -B build/cone_ice -DCMAKE_PREFIX_PATH=/path/to/prefix
 #   cmake --build build/cone_ice && build/cone_ice/cone_ice --help
-# icedem_example(<name>) builds <name> from the .cpp files of the calling directory, with
-# examples/ on the include path (examples/common: the command-line and output helpers).
+# icedem_example(<name> [MPI]) builds <name> from the .cpp files of the calling directory, with
+# examples/ on the include path (examples/common: the command-line and output helpers); MPI
+# links icedem::mpi too where it exists (the program then runs distributed under mpirun).
 if(NOT TARGET icedem::icedem)
   find_package(icedem 0.1 REQUIRED)
 endif()
 set(_icedem_examples_dir "${CMAKE_CURRENT_LIST_DIR}/..")
 
 function(icedem_example name)
+  cmake_parse_arguments(_ex "MPI" "" "" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
   add_executable(${name} ${_srcs})
   target_link_libraries(${name} PRIVATE icedem::icedem)
+  # MPI: the program also runs distributed under mpirun, where icedem::mpi exists
+  if(_ex_MPI AND TARGET icedem::mpi)
+    target_link_libraries(${name} PRIVATE icedem::mpi)
+    target_compile_definitions(${name} PRIVATE ICEDEM_EXAMPLE_MPI=1)
+  endif()
   if(TARGET icedem_instances)  # in the tree: the shared configurations, compiled once
     target_link_libraries(${name} PRIVATE icedem_instances)
   endif()

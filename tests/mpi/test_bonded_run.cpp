@@ -76,6 +76,36 @@ int main(int argc, char** argv) {
             "%s; %d ghosts, %lld items moved at the rebuilds, %lld refresh bytes on rank 0\n", buf,
             ghosts, all_moved, static_cast<long long>(run.refresh_traffic().bytes_sent));
     }
+    // load balance: the block drifts 8 cm across the first cut in the run, so the fixed
+    // decomposition's shares drift apart; with a threshold of 1.02 the run re-partitions at
+    // migrations and stays balanced, and the result is the same bits
+    {
+      set_threads(1);
+      mpi::BondedRun<Sim> run(mpi_check::round_robin(p), mpi::own_bonds(all, p, d, me), make, d,
+                              needs.width(), needs, 50, comm);
+      run.set_rebalance(1.02);
+      run.run(steps, dt);
+      const auto h = run.state_hash();
+      expect(h == h_ref, "re-partitioned run: hash differs from the serial one");
+      expect(nranks == 1 || run.repartitions() > 0, "no re-partition happened");
+      expect(run.imbalance() <= 1.02, "imbalance " + std::to_string(run.imbalance()) +
+                                           " after re-partitions at 1.02");
+      mpi::BondedRun<Sim> fixed(mpi_check::round_robin(p), mpi::own_bonds(all, p, d, me), make, d,
+                                needs.width(), needs, 50, comm);
+      fixed.run(steps, dt);
+      if (me == 0)
+        std::printf("re-partitioned at 1.02: %lld times, imbalance %.4f at the last migration "
+                    "(fixed decomposition: %.4f), hash %s\n",
+                    static_cast<long long>(run.repartitions()), run.imbalance(),
+                    fixed.imbalance(), h == h_ref ? "the serial one" : "DIFFERS");
+      bool refused = false;
+      try {
+        run.set_rebalance(0.5);
+      } catch (const InputError& e) {
+        refused = std::strstr(e.what(), "rebalance threshold = 0.5") != nullptr;
+      }
+      expect(refused, "a threshold of 0.5 was not refused by name");
+    }
     // a checkpoint written on all ranks restarts on 1 rank and on the others (3 of 4, 1 of 2)
     // and continues bit for bit: the hash after 200 + 200 steps is the serial one
     set_threads(1);

@@ -3,20 +3,28 @@
 // (issue 18; docs/distributed.md). Each rank steps an ordinary Simulation of its owned particles
 // and its ghosts side by side, sorted by global id, with every bond that touches an owned
 // particle: the bonds it holds (lower-id end owned) and copies of those held across a face
-// (higher-id end owned), in (lower id, higher id) order, summed by bond
-// (SimulationOptions::bond_sum_order = by_bond). A ghost is a fixed particle whose position,
-// velocity and spin its owner sends after every drift (Simulation::set_before_loads), so a bond
-// across a face sees the same bits on both ranks, finds the same loads and the same break. Every
-// `rebuild_every` steps, on every rank count at the same steps, the particles and the bonds
-// migrate and the rank's Simulation is re-assembled from them (their loads carried: the step
-// after continues as if nothing had happened).
+// (higher-id end owned), in (lower id, higher id) order, summed by bond and contacts summed by
+// pair (SimulationOptions::bond_sum_order = by_bond, contact_sum_order = by_pair: each particle
+// sums its terms in the order of the other end's id, which no decomposition changes). A ghost
+// is a particle the rank steps but does not keep: its owner sends its position, velocity, spin
+// (and, with contacts, its last loads, which a dashpot's predicted velocity reads) after every
+// drift (Simulation::set_before_loads), so a bond or a contact across a face sees the same bits
+// on both ranks, finds the same loads and the same break. The neighbour lists are rebuilt on
+// every rank in the same steps (any rank that asks makes all rebuild: Simulation::
+// set_rebuild_vote). Every `rebuild_every` steps, on every rank count at the same steps, the
+// particles, the bonds and the tangential histories (of contacts and of structure contacts,
+// keyed by global id) migrate and the rank's Simulation is re-assembled from them (their loads
+// carried: the step after continues as if nothing had happened). A structure's load is the sum
+// of its spheres' terms in id order, gathered from every rank after every step.
 //
-// What it covers: bonds, body forces and damping that act per particle, velocity Verlet. Not
-// yet: contacts (their pair loads would need the same by-particle order) and structures (their
-// loads need a reduction in id order); a Simulation with them is refused at compile time.
+// What it covers: bonds, sphere-sphere contacts, rigid structures, body forces and damping that
+// act per particle (or read the particle's own bonds), velocity Verlet. Not yet: compliant
+// mounts (refused), particles added or removed during the run (inflow), the energy ledger and
+// the crack log across ranks (each rank's Simulation keeps its own).
 //
 // Needs MPI (link icedem::mpi). Collective: every rank constructs it and calls run() and
 // state_hash() alike.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -27,8 +35,11 @@
 
 #include "../sim/options.hpp"
 #include "bonds.hpp"
+#include "carried.hpp"
 #include "exchange.hpp"
 #include "gather.hpp"
+#include "items.hpp"
+#include "launch.hpp"
 
 namespace icedem::mpi {
 
@@ -41,36 +52,19 @@ class BondedRun {
   /// every rank).
   using Make = std::function<Sim(ParticleStore<S>)>;
   static_assert(Sim::bonded, "BondedRun: the simulation has no bonds");
-  static_assert(!Sim::contacts_on,
-                "BondedRun: contacts are not distributed yet (their pair loads need the "
-                "by-particle order of the bonds; docs/distributed.md)");
 
   /// owned: this rank's particles (any that another rank owns are sent there); bonds: the bonds
   /// it holds (own_bonds); halo: the ghost width (domain::check_halo against `needs`);
   /// rebuild_every: steps between migrations (a particle may leave its sub-domain by at most
-  /// what it moves in that many steps: the halo's skin must cover it).
+  /// what it moves in that many steps: the halo beyond the longer of the longest bond and the
+  /// contact range must cover twice that, checked at every migration).
   /// loads_carried: the particles' f and torque are already their last step's (a restart):
   /// they are kept, not recomputed.
   BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,
             double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
             bool loads_carried = false)
-      : owned_(std::move(owned)),
-        bonds_(std::move(bonds)),
-        make_(std::move(make)),
-        d_(std::move(d)),
-        halo_w_(halo),
-        every_(rebuild_every),
-        comm_(comm) {
-    domain::check_halo(halo, needs);
-    if (rebuild_every < 1)
-      throw InputError("BondedRun: rebuild_every = " + std::to_string(rebuild_every) +
-                       ", must be >= 1");
-    if (d_.ranks() != size_of(comm))
-      throw InputError("BondedRun: the decomposition has " + std::to_string(d_.ranks()) +
-                       " sub-domains for " + std::to_string(size_of(comm)) + " ranks");
-    rebuild_t_ += mpi::migrate(owned_, d_, comm_);  // to their owners, with whom the bonds are
-    assemble(!loads_carried);
-  }
+      : BondedRun(std::move(owned), std::move(bonds), std::move(make), std::move(d), halo, needs,
+                  rebuild_every, comm, loads_carried, {}, {}) {}
 
   /// Restarts a run from save_checkpoint's file on this communicator's ranks, however many
   /// wrote it: every rank reads the file, keeps what decomposition d gives it, and the run
@@ -89,15 +83,29 @@ class BondedRun {
     const std::int64_t steps = std::stoll(pay.substr(key.size()));
     const auto& p = whole.particles();
     const int me = rank_of(comm);
-    std::vector<index_t> mine;
-    for (index_t i = 0; i < p.size(); ++i)
-      if (d.owner(detail::position(p, i)) == me) mine.push_back(i);
-    ParticleStore<S> owned = p;
-    field::select(owned, mine, static_cast<std::size_t>(p.size()));
-    if (!p.orientation.empty()) owned.set_orientation_flag(true);
-    auto bonds = own_bonds(whole.bonds(), p, d, me);
-    auto r = std::make_unique<BondedRun>(std::move(owned), std::move(bonds), std::move(make),
-                                         std::move(d), halo, needs, rebuild_every, comm, true);
+    auto share = share_of(p, whole.bonds(), d, me);
+    // every rank reads every history; each keeps those of its particles at the assembly
+    const Vec3<double> nowhere = Vec3<double>::Zero();
+    std::vector<detail::Carried<S>> carried;
+    for (const auto& c : whole.contact_histories())
+      carried.push_back(detail::carry(p.id[static_cast<std::size_t>(c.i)],
+                                      p.id[static_cast<std::size_t>(c.j)], -1, c.h, nowhere,
+                                      nowhere));
+    std::vector<detail::StructureState<S>> states;
+    for (std::size_t k = 0; k < whole.structures().size(); ++k) {
+      const auto& s = whole.structures()[k];
+      states.push_back({s.displacement, s.force, s.moment, s.contacts});
+      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+        const auto e = static_cast<Eigen::Index>(q);
+        if (s.history.col(e).isZero(0)) continue;
+        const Vec3<S> h = s.history.col(e);
+        carried.push_back(detail::carry(p.id[static_cast<std::size_t>(s.candidates[q])], id_t{-1},
+                                        static_cast<std::int64_t>(k), h, nowhere, nowhere));
+      }
+    }
+    std::unique_ptr<BondedRun> r(new BondedRun(
+        std::move(share.particles), std::move(share.bonds), std::move(make), std::move(d), halo,
+        needs, rebuild_every, comm, true, std::move(carried), std::move(states)));
     r->steps_ = steps;
     return r;
   }
@@ -111,28 +119,37 @@ class BondedRun {
     harvest();
     auto all = gather(owned_, comm_);
     auto bonds = gather(bonds_, all, comm_);
+    const auto carried = gather_items(carried_, comm_);
     if (rank_of(comm_) == 0) {
       Sim whole = make_(std::move(all));
       whole.bonds() = std::move(bonds.store);
       whole.invalidate();
       whole.options().bond_sum_order = BondSumOrder::by_bond;
+      whole.options().contact_sum_order = ContactSumOrder::by_pair;
+      if (whole.options().skin < 0) whole.options().skin = skin_;
+      put_structures(whole);
       whole.initialize_with_loads();  // a serial load continues from the carried loads too
+      detail::put_histories(whole, carried, nullptr);
       const std::int64_t n = steps_;
       whole.options().checkpoint_payload = [n] { return "BondedRun steps " + std::to_string(n); };
       whole.save_checkpoint(path);
     }
     check(MPI_Barrier(comm_), "MPI_Barrier");
+    // the run goes on re-assembled, as its restart does: the same neighbour-list builds either way
+    assemble(false);
   }
 
   // the rank's Simulation calls back into this object (the ghost refresh): it stays in place
   BondedRun(const BondedRun&) = delete;
   BondedRun& operator=(const BondedRun&) = delete;
 
-  /// Runs n steps of dt (a migration every rebuild_every steps). Collective.
+  /// Runs n steps of dt (a migration every rebuild_every steps); after each, the structures'
+  /// loads summed over every rank (local().structure(k).force). Collective.
   void run(std::int64_t n, S dt) {
     for (std::int64_t k = 0; k < n; ++k) {
       if (since_ == every_) rebuild();
       sim_->step(dt);
+      reduce_structures();
       ++since_;
       ++steps_;
     }
@@ -152,7 +169,43 @@ class BondedRun {
     return mpi::state_hash(owned_, bonds_, comm_);
   }
 
-  /// This rank's Simulation (owned particles and ghosts sorted by id; ghosts are fixed).
+  /// Every particle of the run on rank 0, sorted by id (an empty store elsewhere). Collective.
+  ParticleStore<S> gathered() {
+    harvest();
+    return gather(owned_, comm_);
+  }
+  /// Load balance: at every migration the imbalance (the largest share of particles over the
+  /// mean) is measured; above `threshold` the particles' positions are gathered, cut anew by
+  /// recursive bisection, and the particles migrate to that decomposition. The run stays the
+  /// same bit for bit (nothing it computes depends on the cut). 0: never (the default).
+  void set_rebalance(double threshold) {
+    if (!(threshold == 0 || (threshold >= 1 && std::isfinite(threshold))))
+      throw InputError("BondedRun: rebalance threshold = " + domain::detail::g6(threshold) +
+                       ", must be 0 (never) or >= 1");
+    rebalance_ = threshold;
+  }
+  /// The imbalance measured at the last migration (after its re-partition, if any): the largest
+  /// rank's owned particles x ranks / all particles (1: perfect).
+  [[nodiscard]] double imbalance() const noexcept { return imbalance_; }
+  /// Re-partitions so far (set_rebalance).
+  [[nodiscard]] std::int64_t repartitions() const noexcept { return repartitions_; }
+  /// The decomposition in use.
+  [[nodiscard]] const domain::Decomposition& decomposition() const noexcept { return d_; }
+  /// The intact bonds of the whole run. Collective.
+  [[nodiscard]] long long count_intact() const {
+    const auto& st = sim_->bonds();
+    long long mine = 0, all = 0;
+    for (index_t k = 0; k < st.size(); ++k)
+      mine += held_[static_cast<std::size_t>(k)] && st.intact[static_cast<std::size_t>(k)];
+    check(MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
+    return all;
+  }
+  /// Neighbour-list builds so far (the same on every rank), re-assemblies included.
+  [[nodiscard]] std::int64_t list_builds() const { return builds_ + sim_->rebuilds(); }
+  /// Re-assemblies so far (migrations), the first one included.
+  [[nodiscard]] std::int64_t assemblies() const noexcept { return assemblies_; }
+  /// This rank's Simulation (owned particles and ghosts sorted by id; ghosts are stepped and
+  /// overwritten by their owners).
   [[nodiscard]] const Sim& local() const { return *sim_; }
   [[nodiscard]] index_t owned() const { return static_cast<index_t>(owned_at_.size()); }
   [[nodiscard]] index_t ghosts() const { return static_cast<index_t>(ghost_at_.size()); }
@@ -166,18 +219,72 @@ class BondedRun {
   RankBonds<BS> bonds_;
   Make make_;
   domain::Decomposition d_;
-  double halo_w_;
-  std::int64_t every_, since_ = 0, steps_ = 0;
+  double halo_w_, cover_, skin_ = 0, rebalance_ = 0, imbalance_ = 1;
+  std::int64_t every_, since_ = 0, steps_ = 0, builds_ = 0, assemblies_ = 0, repartitions_ = 0;
   MPI_Comm comm_;
   Halo<S> halo_;
   std::unique_ptr<Sim> sim_;
   std::vector<index_t> owned_at_, ghost_at_;  ///< local index of owned particle i, of ghost k
   std::vector<std::uint8_t> held_;            ///< local bond k is held here (not a copy)
+  std::vector<std::uint8_t> is_owned_;        ///< local particle i is owned here
+  Mat3X<S> x_assembled_;                      ///< the owned particles' positions at assembly
+  /// Histories to carry into the next assembly: those this rank holds (a contact whose lower-id
+  /// end it owns, a structure contact of a sphere it owns), or (everywhere_) all of the run's.
+  std::vector<detail::Carried<S>> carried_;
+  bool everywhere_ = false;
+  std::vector<detail::StructureState<S>> structures_;  ///< to carry (empty: the factory's)
   Traffic rebuild_t_, refresh_t_;
 
-  /// The owned particles and the held bonds back from the rank's Simulation.
+  BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,
+            double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
+            bool loads_carried, std::vector<detail::Carried<S>> carried,
+            std::vector<detail::StructureState<S>> states)
+      : owned_(std::move(owned)),
+        bonds_(std::move(bonds)),
+        make_(std::move(make)),
+        d_(std::move(d)),
+        halo_w_(halo),
+        cover_(halo - std::max(needs.longest_bond, needs.contact_range)),
+        every_(rebuild_every),
+        comm_(comm),
+        carried_(std::move(carried)),
+        everywhere_(true),
+        structures_(std::move(states)) {
+    domain::check_halo(halo, needs);
+    if (rebuild_every < 1)
+      throw InputError("BondedRun: rebuild_every = " + std::to_string(rebuild_every) +
+                       ", must be >= 1");
+    if (d_.ranks() != size_of(comm))
+      throw InputError("BondedRun: the decomposition has " + std::to_string(d_.ranks()) +
+                       " sub-domains for " + std::to_string(size_of(comm)) + " ranks");
+    // the Verlet skin where the factory leaves it to the radius (0.2 r_max): of the whole run's
+    // largest sphere, the same on every rank
+    double r = 0, rmax = 0;
+    for (index_t i = 0; i < owned_.size(); ++i) r = std::max(r, double(owned_.radius[i]));
+    check(MPI_Allreduce(&r, &rmax, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+    skin_ = 0.2 * rmax;
+    rebuild_t_ += mpi::migrate(owned_, d_, comm_);  // to their owners, with whom the bonds are
+    assemble(!loads_carried);
+  }
+
+  /// The owned particles, the held bonds, the histories to carry and the structures' state back
+  /// from the rank's Simulation; refuses a run whose particles moved further than the halo
+  /// covers since the last assembly.
   void harvest() {
     const auto& p = sim_->particles();
+    double moved = 0, most = 0;
+    for (std::size_t k = 0; k < owned_at_.size(); ++k)
+      moved = std::max(
+          moved,
+          double((p.x.col(owned_at_[k]) - x_assembled_.col(static_cast<Eigen::Index>(k))).norm()));
+    check(MPI_Allreduce(&moved, &most, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+    if (!(2 * most <= cover_))
+      throw InputError("BondedRun: a particle moved " + domain::detail::g6(most) +
+                       " m between two migrations; the halo (" + domain::detail::g6(halo_w_) +
+                       " m) covers the longer of the longest bond and the contact range + twice "
+                       "that motion, so at most " +
+                       domain::detail::g6(0.5 * cover_) +
+                       " m: migrate more often (rebuild_every) or widen the halo");
     ParticleStore<S> o = p;
     field::select(o, owned_at_, static_cast<std::size_t>(p.size()));
     o.set_next_id(owned_.next_id());
@@ -195,12 +302,38 @@ class BondedRun {
       b.gb.push_back(p.id[static_cast<std::size_t>(st.b[ku])]);
     }
     bonds_ = std::move(b);
+    // the histories, with where their spheres are (their owners at the assembly receive them)
+    carried_.clear();
+    everywhere_ = false;
+    auto at = [&](index_t i) { return detail::position(p, i); };
+    auto id = [&](index_t i) { return p.id[static_cast<std::size_t>(i)]; };
+    for (const auto& c : sim_->contact_histories())
+      if (is_owned_[static_cast<std::size_t>(c.i)])
+        carried_.push_back(detail::carry(id(c.i), id(c.j), -1, c.h, at(c.i), at(c.j)));
+    structures_.clear();
+    for (std::size_t k = 0; k < sim_->structures().size(); ++k) {
+      const auto& s = sim_->structures()[k];
+      structures_.push_back({s.displacement, s.force, s.moment, s.contacts});
+      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+        const index_t i = s.candidates[q];
+        const auto e = static_cast<Eigen::Index>(q);
+        if (!is_owned_[static_cast<std::size_t>(i)] || s.history.col(e).isZero(0)) continue;
+        carried_.push_back(detail::carry(id(i), id_t{-1}, static_cast<std::int64_t>(k),
+                                         Vec3<S>(s.history.col(e)), at(i), at(i)));
+      }
+    }
   }
 
   /// Migration, halo, copies of the bonds held across faces, and the rank's Simulation.
   void assemble(bool first) {
     rebuild_t_ += mpi::migrate(owned_, bonds_, d_, comm_);
-    rebuild_t_ += halo_.build(owned_, d_, halo_w_, comm_);
+    measure_balance();
+    if (rebalance_ > 0 && imbalance_ > rebalance_) {
+      repartition();
+      rebuild_t_ += mpi::migrate(owned_, bonds_, d_, comm_);
+      measure_balance();
+    }
+    rebuild_t_ += halo_.build(owned_, d_, halo_w_, comm_, Sim::contacts_on);
     const auto& gh = halo_.ghosts;
     // copies: a held bond whose higher-id end is a ghost here goes to that ghost's owner
     const int n = size_of(comm_);
@@ -215,7 +348,8 @@ class BondedRun {
     RankBonds<BS> local = bonds_;
     held_.assign(static_cast<std::size_t>(bonds_.size()), 1);
     rebuild_t_ += copies(to, local);
-    // the particles: owned and ghosts merged in id order; the ghosts fixed, keeping their motion
+    // the particles: owned and ghosts merged in id order (a ghost keeps its motion flags and
+    // mass: the rank steps it, and its owner's state overwrites it after every drift)
     ParticleStore<S> p = owned_;
     owned_at_.assign(static_cast<std::size_t>(owned_.size()), 0);
     ghost_at_.assign(static_cast<std::size_t>(gh.size()), 0);
@@ -232,10 +366,11 @@ class BondedRun {
           ghost_at_[was - owned_at_.size()] = static_cast<index_t>(k);
       }
     }
-    for (const index_t i : ghost_at_) {
-      const Vec3<S> v = p.v.col(i), w = p.omega.col(i);
-      p.set_fixed(i);
-      p.v.col(i) = v, p.omega.col(i) = w;
+    is_owned_.assign(static_cast<std::size_t>(p.size()), 0);
+    x_assembled_.resize(3, static_cast<Eigen::Index>(owned_at_.size()));
+    for (std::size_t k = 0; k < owned_at_.size(); ++k) {
+      is_owned_[static_cast<std::size_t>(owned_at_[k])] = 1;
+      x_assembled_.col(static_cast<Eigen::Index>(k)) = p.x.col(owned_at_[k]);
     }
     // the bonds: held and copies in (ga, gb) order, ends resolved to local indices
     detail::sort_bonds_with(local, held_);
@@ -253,19 +388,101 @@ class BondedRun {
         local.store.a[ku] = i, local.store.b[ku] = j;
     }
     agree_or_throw(error, comm_);  // every rank stops, not only the one that found it
+    if (sim_) builds_ += sim_->rebuilds();
+    ++assemblies_;
     sim_ = std::make_unique<Sim>(make_(std::move(p)));
-    sim_->options().bond_sum_order = BondSumOrder::by_bond;
-    sim_->options().check_timestep = false;  // ghosts are fixed: the caller checks dt whole
+    if (!sim_->mounts().empty())
+      throw InputError(
+          "BondedRun: compliant mounts are not distributed yet (a mount's motion "
+          "reads its structures' load within the step)");
+    auto& opt = sim_->options();
+    opt.bond_sum_order = BondSumOrder::by_bond;
+    opt.contact_sum_order = ContactSumOrder::by_pair;
+    opt.check_timestep = false;  // ghosts are stepped with partial loads: the caller checks dt
+    opt.checkpoint_every = 0;    // the run's checkpoints are save_checkpoint's
+    if (opt.skin < 0) opt.skin = skin_;
     sim_->bonds() = std::move(local.store);
     sim_->invalidate();
     sim_->set_before_loads([this](ParticleStore<S>& q) {
       refresh_t_ += halo_.refresh(q, owned_at_.data(), q, ghost_at_.data());
     });
-    if (first)
+    sim_->set_rebuild_vote([this](bool need) {
+      int v = need ? 1 : 0, any = 0;
+      check(MPI_Allreduce(&v, &any, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce");
+      return any != 0;
+    });
+    put_structures(*sim_);
+    if (first) {
       sim_->initialize();  // the loads of the first configuration, as a serial run's first step
-    else
+      reduce_structures();
+    } else {
       sim_->initialize_with_loads();
+    }
+    // the histories into the new lists: routed to the owners of their ends, unless every rank
+    // has all of them (a restart)
+    std::vector<detail::Carried<S>> mine;
+    if (everywhere_) {
+      mine = std::move(carried_);
+    } else {
+      std::vector<std::vector<detail::Carried<S>>> out(static_cast<std::size_t>(n));
+      for (const auto& c : carried_) {
+        const int ra = d_.owner(Vec3<double>(c.xa[0], c.xa[1], c.xa[2]));
+        const int rb = d_.owner(Vec3<double>(c.xb[0], c.xb[1], c.xb[2]));
+        out[static_cast<std::size_t>(ra)].push_back(c);
+        if (rb != ra) out[static_cast<std::size_t>(rb)].push_back(c);
+      }
+      mine = exchange_items(out, rebuild_t_, comm_);
+    }
+    carried_.clear();
+    everywhere_ = false;
+    detail::put_histories(*sim_, mine, &is_owned_);
     since_ = 0;
+  }
+
+  void measure_balance() {
+    long long mine = owned_.size(), most = 0, all = 0;
+    check(MPI_Allreduce(&mine, &most, 1, MPI_LONG_LONG, MPI_MAX, comm_), "MPI_Allreduce");
+    check(MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
+    imbalance_ =
+        all > 0 ? static_cast<double>(most) * size_of(comm_) / static_cast<double>(all) : 1.0;
+  }
+  /// A new recursive bisection of every particle's position (gathered on every rank: 24 B a
+  /// particle).
+  void repartition() {
+    std::vector<double> mine(3 * static_cast<std::size_t>(owned_.size()));
+    for (index_t i = 0; i < owned_.size(); ++i) {
+      const auto x = detail::position(owned_, i);
+      for (int c = 0; c < 3; ++c)
+        mine[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(c)] = x[c];
+    }
+    const auto all = all_gather_items(mine, rebuild_t_, comm_);
+    const Mat3X<double> x =
+        Eigen::Map<const Mat3X<double>>(all.data(), 3, static_cast<Eigen::Index>(all.size() / 3));
+    d_ = domain::Decomposition::rcb(x, size_of(comm_));
+    ++repartitions_;
+  }
+
+  /// The carried structures' state into sim's structures (the factory's, at their start).
+  void put_structures(Sim& sim) const {
+    if (structures_.empty()) return;
+    auto& list = sim.structures();
+    if (list.size() != structures_.size())
+      throw InputError("BondedRun: the factory makes " + std::to_string(list.size()) +
+                       " structures, the run has " + std::to_string(structures_.size()));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      list[k].displacement = structures_[k].displacement;
+      list[k].force = structures_[k].force;
+      list[k].moment = structures_[k].moment;
+      list[k].contacts = structures_[k].contacts;
+    }
+  }
+
+  /// Each structure's force, moment and contact count: its owned spheres' terms from every
+  /// rank, summed in id order (a serial run's candidate order), the same bits on every rank.
+  void reduce_structures() {
+    if (sim_->structures().empty()) return;
+    detail::sum_structure_terms(
+        *sim_, all_gather_items(detail::structure_terms(*sim_, is_owned_), refresh_t_, comm_));
   }
 
   /// Sends copies of the held bonds to[r] to rank r and appends those that arrive to `local`

@@ -236,7 +236,8 @@ Traffic migrate(ParticleStore<S>& p, const domain::Decomposition& d, MPI_Comm co
 /// A rank's ghosts: every particle owned by another rank whose centre lies within `width` of
 /// this rank's sub-domain, sorted by global id. build() chooses them (at a neighbour-list
 /// rebuild: the width must cover what HaloNeeds asks, domain::check_halo); refresh() brings
-/// their state fields (position, velocity, spin) up to date in every step after that.
+/// their state fields (position, velocity, spin; with_loads: and the loads f of the owner's
+/// last step, which a contact's dashpot reads) up to date in every step after that.
 template <class S>
 class Halo {
  public:
@@ -244,7 +245,7 @@ class Halo {
 
   /// Chooses and receives the ghosts of the owned particles p. Collective.
   Traffic build(const ParticleStore<S>& p, const domain::Decomposition& d, double width,
-                MPI_Comm comm) {
+                MPI_Comm comm, bool with_loads = false) {
     const int me = rank_of(comm), n = size_of(comm);
     if (d.ranks() != n)
       throw InputError("Halo::build: the decomposition has " + std::to_string(d.ranks()) +
@@ -252,6 +253,7 @@ class Halo {
     if (!(width >= 0) || !std::isfinite(width))
       throw InputError("Halo::build: width = " + std::to_string(width) + ", must be >= 0");
     comm_ = comm;
+    fields_ = with_loads ? 4 : 3;
     send_.assign(static_cast<std::size_t>(n), {});
     std::vector<int> near;
     for (index_t i = 0; i < p.size(); ++i) {
@@ -289,12 +291,13 @@ class Halo {
       const auto& g = send_[static_cast<std::size_t>(r)];
       if (g.empty()) continue;
       auto& m = out[static_cast<std::size_t>(r)];
-      m.resize(g.size() * state_bytes);
+      m.resize(g.size() * state_bytes());
       std::byte* o = m.data();
       for (const index_t i0 : g) {
         const index_t i = src_at ? src_at[i0] : i0;
-        for (const Mat3X<S>* f : {&src.x, &src.v, &src.omega}) {
-          std::memcpy(o, f->col(i).data(), 3 * sizeof(S));
+        const Mat3X<S>* const fs[4] = {&src.x, &src.v, &src.omega, &src.f};
+        for (int q = 0; q < fields_; ++q) {
+          std::memcpy(o, fs[q]->col(i).data(), 3 * sizeof(S));
           o += 3 * sizeof(S);
         }
       }
@@ -304,15 +307,16 @@ class Halo {
     }
     std::vector<std::size_t> from;
     const auto recv = all_to_all(out, from, comm_);
-    if (recv.size() != place_.size() * state_bytes)
+    if (recv.size() != place_.size() * state_bytes())
       throw SimulationError("Halo::refresh: " + std::to_string(recv.size()) +
                             " bytes arrived for " + std::to_string(place_.size()) +
                             " ghosts (build() and refresh() disagree on the particles)");
     const std::byte* in = recv.data();
     for (const index_t k0 : place_) {
       const index_t k = dst_at ? dst_at[k0] : k0;
-      for (Mat3X<S>* f : {&dst.x, &dst.v, &dst.omega}) {
-        std::memcpy(f->col(k).data(), in, 3 * sizeof(S));
+      Mat3X<S>* const fs[4] = {&dst.x, &dst.v, &dst.omega, &dst.f};
+      for (int q = 0; q < fields_; ++q) {
+        std::memcpy(fs[q]->col(k).data(), in, 3 * sizeof(S));
         in += 3 * sizeof(S);
       }
     }
@@ -322,7 +326,10 @@ class Halo {
   }
 
  private:
-  static constexpr std::size_t state_bytes = 9 * sizeof(S);  // x, v, omega
+  [[nodiscard]] std::size_t state_bytes() const {
+    return 3 * static_cast<std::size_t>(fields_) * sizeof(S);
+  }
+  int fields_ = 3;  ///< x, v, omega (and f: with_loads)
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::vector<std::vector<index_t>> send_;
   std::vector<index_t> place_;

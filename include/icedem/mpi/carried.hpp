@@ -1,0 +1,123 @@
+#pragma once
+// What a distributed run (mpi/bonded_run.hpp) carries besides particles and bonds, keyed by
+// global id so that no decomposition changes it: the tangential histories of contacts and of
+// structure contacts across a re-assembly, and each structure's load, summed over every rank's
+// spheres in id order (the order of a serial run's candidates) after every step.
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../particles/particle_store.hpp"
+#include "bonds.hpp"
+
+namespace icedem::mpi::detail {
+
+/// A tangential history carried across a re-assembly by global ids: a contact's (spheres
+/// a < b, k = -1) or a structure contact's (sphere a, structure k, b = -1); xa, xb: where its
+/// spheres were (their owners under the decomposition of the assembly receive it).
+template <class S>
+struct Carried {
+  id_t a, b;
+  std::int64_t k;
+  S h[3];
+  double xa[3], xb[3];
+};
+template <class S>
+Carried<S> carry(id_t a, id_t b, std::int64_t k, const Vec3<S>& h, const Vec3<double>& xa,
+                 const Vec3<double>& xb) {
+  return {a, b, k, {h.x(), h.y(), h.z()}, {xa.x(), xa.y(), xa.z()}, {xb.x(), xb.y(), xb.z()}};
+}
+/// Sphere id's force on structure k and its contact point, one step.
+template <class S>
+struct LoadTerm {
+  std::int64_t k;
+  id_t id;
+  S f[3], xc[3];
+};
+/// A structure's motion and last loads (the same on every rank).
+template <class S>
+struct StructureState {
+  Vec3<S> displacement, force, moment;
+  index_t contacts;
+};
+
+/// The carried histories into sim's lists (after its rebuild): those whose ends are both there
+/// and (owned given) one of them owned. A history the lists cannot take (its pair out of reach,
+/// its sphere no candidate of the structure) is refused.
+template <class Sim, class S>
+void put_histories(Sim& sim, const std::vector<Carried<S>>& items,
+                   const std::vector<std::uint8_t>* owned) {
+  const auto& p = sim.particles();
+  auto mine = [&](index_t i) {
+    return i >= 0 && (!owned || (*owned)[static_cast<std::size_t>(i)]);
+  };
+  std::vector<typename Sim::PairHistory> pairs;
+  for (const auto& c : items) {
+    const index_t i = find_id(p, c.a);
+    const Vec3<S> h(c.h[0], c.h[1], c.h[2]);
+    if (c.k < 0) {
+      const index_t j = find_id(p, c.b);
+      if (i >= 0 && j >= 0 && (mine(i) || mine(j))) pairs.push_back({i, j, h});
+      continue;
+    }
+    if (!mine(i)) continue;
+    auto& s = sim.structures().at(static_cast<std::size_t>(c.k));
+    const auto it = std::lower_bound(s.candidates.begin(), s.candidates.end(), i);
+    if (it == s.candidates.end() || *it != i)
+      throw InputError("BondedRun: sphere " + std::to_string(c.a) +
+                       " has a tangential history with structure '" + s.name +
+                       "' but is not among its candidates");
+    s.history.col(it - s.candidates.begin()) = h;
+  }
+  sim.set_contact_histories(pairs);
+}
+
+/// This rank's terms of every structure's load: the owned candidates that pushed on it.
+template <class Sim>
+auto structure_terms(const Sim& sim, const std::vector<std::uint8_t>& owned) {
+  using S = typename Sim::scalar;
+  const auto& p = sim.particles();
+  std::vector<LoadTerm<S>> mine;
+  for (std::size_t k = 0; k < sim.structures().size(); ++k) {
+    const auto& s = sim.structures()[k];
+    for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+      const index_t i = s.candidates[q];
+      const auto e = static_cast<Eigen::Index>(q);
+      if (!owned[static_cast<std::size_t>(i)] || s.buf_force.col(e).isZero(0)) continue;
+      LoadTerm<S> t{static_cast<std::int64_t>(k), p.id[static_cast<std::size_t>(i)], {}, {}};
+      for (int c = 0; c < 3; ++c) t.f[c] = s.buf_force(c, e), t.xc[c] = s.buf_point(c, e);
+      mine.push_back(t);
+    }
+  }
+  return mine;
+}
+
+/// Each structure's force, moment and contact count from every rank's terms, summed in id order
+/// with the arithmetic of the structure stage (sim/detail/structure_stage.hpp): the bits of a
+/// serial run. The count is of the spheres that pushed (a serial run counts those touching).
+template <class Sim, class S>
+void sum_structure_terms(Sim& sim, std::vector<LoadTerm<S>> all) {
+  std::sort(all.begin(), all.end(), [](const LoadTerm<S>& x, const LoadTerm<S>& y) {
+    return x.k != y.k ? x.k < y.k : x.id < y.id;
+  });
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < sim.structures().size(); ++k) {
+    auto& s = sim.structures()[k];
+    Vec3<S> F = Vec3<S>::Zero(), M = Vec3<S>::Zero();
+    const Vec3<S> ref = s.reference + s.displacement;
+    index_t count = 0;
+    for (; q < all.size() && all[q].k == static_cast<std::int64_t>(k); ++q, ++count) {
+      const Vec3<S> f(all[q].f[0], all[q].f[1], all[q].f[2]);
+      const Vec3<S> xc(all[q].xc[0], all[q].xc[1], all[q].xc[2]);
+      F += f;
+      M += Vec3<S>(xc - ref).cross(f);
+    }
+    s.force = F;
+    s.moment = M;
+    s.contacts = count;
+  }
+}
+
+}  // namespace icedem::mpi::detail
