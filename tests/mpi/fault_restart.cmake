@@ -1,6 +1,6 @@
-# The fault test (fault_restart.cpp): a 4-rank run whose rank 1 is killed with SIGKILL at step
-# 250 must fail; its last checkpoint (step 200) must then resume on 3 ranks to the hash of an
-# uninterrupted run.
+# The fault test (fault_restart.cpp): a 4-rank run of the plate whose rank 1 is killed with
+# SIGKILL at step 750 must fail; its last checkpoint (step 600) must then resume on 3 ranks to
+# the hash of an uninterrupted run.
 #   cmake -D MPIEXEC=... -D EXE=... -D FILE=... -P fault_restart.cmake
 file(REMOVE "${FILE}")
 execute_process(COMMAND "${MPIEXEC}" -np 4 --oversubscribe "${EXE}" fail "${FILE}"

@@ -1,29 +1,39 @@
-// A distributed bonded run killed mid-way restarts on another rank count and reaches the
-// hash of a run that was never interrupted (issue 18, must-show 5). Driven by
-// tests/mpi/fault_restart.cmake in two calls:
+// A distributed run with bonds breaking into contacts, killed mid-way, restarts on another rank
+// count and reaches the hash of a run that was never interrupted (issue 18, must-show 5).
+// Driven by tests/mpi/fault_restart.cmake in two calls:
 //
-//   mpirun -np 4 fault_restart fail FILE     the run of tests/mpi/test_bonded_run.cpp (400
-//                                            steps, a checkpoint to FILE every 100); rank 1
-//                                            kills itself with SIGKILL at step 250
-//   mpirun -np 3 fault_restart resume FILE   restarts from FILE (step 200) and runs to 400;
+//   mpirun -np 4 fault_restart fail FILE     the plate of tests/mpi/test_contact_run.cpp (the
+//                                            benchmark plate, 24 x 16 spheres, indenter at 5
+//                                            m/s, 1 200 steps, a checkpoint to FILE every
+//                                            300); rank 1 kills itself with SIGKILL at step 750
+//   mpirun -np 3 fault_restart resume FILE   restarts from FILE (step 600) and runs to 1 200;
 //                                            the hash must equal the serial run's
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <icedem/mpi/bonded_run.hpp>
+#include <icedem/scene/plate.hpp>
 #include <icedem/simulation.hpp>
 #include <string>
 
-#include "../common/scenes.hpp"
 #include "collective_check.hpp"
 
 using namespace icedem;
 using mpi_check::expect, mpi_check::me, mpi_check::nranks;
 
 namespace {
-using Sim =
-    Simulation<double, NoContact<double>, ParallelBond<double, MohrCoulomb<double>>, NoBroadphase>;
-Sim make(ParticleStore<double> p) { return Sim(std::move(p), {}, scenes::block_bond(6e4)); }
+using Sim = scene::plate::PlateSimulation<LocalDamping>;
+scene::plate::Spec spec() {
+  scene::plate::Spec s;
+  s.nx = 24, s.ny = 16, s.nz = 1;
+  s.indenter_speed = 5;
+  return s;
+}
+Sim make(ParticleStore<double> p) {
+  const auto s = spec();
+  return Sim(std::move(p), scene::plate::contact_law(s), scene::plate::bond_policy(s), CellList{},
+             NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{});
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,9 +47,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string path = argv[2];
-  const int steps = 400, every = 100, kill_at = 250;
+  const int steps = 1200, every = 300, kill_at = 750;
+  const double dt = spec().dt;
   try {
-    const auto p = scenes::moving_block({1.6, 1.6, 0.4}, 5, 0.05, 1.0, 20.0);
+    const auto p = scene::plate::particles(spec());
     auto setup = make(p);
     setup.bond_touching();
     const domain::HaloNeeds needs{0.101, 0.1, 0.01};
@@ -48,27 +59,30 @@ int main(int argc, char** argv) {
       mpi::BondedRun<Sim> run(mpi_check::round_robin(p), mpi::own_bonds(setup.bonds(), p, d, me),
                               make, d, needs.width(), needs, 50, comm);
       for (int k = 1; k <= steps; ++k) {
-        run.run(1, 1e-5);
+        run.run(1, dt);
         if (k == kill_at && me == 1) std::raise(SIGKILL);  // the fault: one rank dies mid-way
         if (k % every == 0) run.save_checkpoint(path);
       }
       expect(false, "the run was not killed");
     } else {
-      // the uninterrupted reference: the serial Simulation, by-bond order, bonds in id order
+      // the uninterrupted reference: the serial Simulation, by-bond and by-pair order, bonds in
+      // id order (test_contact_run.cpp shows it is the distributed run's bits)
       auto ref = make(p);
       ref.bonds() = mpi::own_bonds(setup.bonds(), p, domain::Decomposition{}, 0).store;
       ref.invalidate();
       ref.options().bond_sum_order = BondSumOrder::by_bond;
-      ref.run(steps, 1e-5);
+      ref.options().contact_sum_order = ContactSumOrder::by_pair;
+      ref.run(steps, dt);
+      expect(ref.bonds().count_intact() < ref.bonds().size() - 20, "the plate broke too little");
       auto run =
           mpi::BondedRun<Sim>::from_checkpoint(path, make, d, needs.width(), needs, 50, comm);
-      expect(run->steps() == 200, "restarted at step " + std::to_string(run->steps()) +
-                                      ", want 200 (the last checkpoint before the kill)");
-      run->run(steps - run->steps(), 1e-5);
+      expect(run->steps() == 600, "restarted at step " + std::to_string(run->steps()) +
+                                      ", want 600 (the last checkpoint before the kill)");
+      run->run(steps - run->steps(), dt);
       const auto h = run->state_hash();
       char buf[128];
       std::snprintf(buf, sizeof buf,
-                    "resumed on %d ranks from step 200: %016llx, uninterrupted %016llx", nranks,
+                    "resumed on %d ranks from step 600: %016llx, uninterrupted %016llx", nranks,
                     static_cast<unsigned long long>(h),
                     static_cast<unsigned long long>(ref.state_hash()));
       expect(h == ref.state_hash(), buf);
