@@ -34,9 +34,29 @@ std::uint64_t fnv(const void* data, std::size_t n, std::uint64_t h) {
 /// A run's outcome: the state hash, the hash of the structures' load history.
 struct Outcome {
   std::uint64_t state = 0, loads = 1469598103934665603ull;
-  index_t intact = -1;  ///< intact bonds (a one-rank run's)
-  double peak = 0;  ///< the largest |F_x| on the first structure [N]
+  index_t intact = -1;       ///< intact bonds (a one-rank run's)
+  std::uint64_t cracks = 0;  ///< the hash of the crack log (on rank 0)
+  std::size_t breaks = 0;    ///< its events (on rank 0)
+  EnergyLedger energy;       ///< the whole run's ledger at the end
+  double peak = 0;           ///< the largest |F_x| on the first structure [N]
 };
+
+/// The hash of a crack log's events, field by field.
+std::uint64_t crack_hash(const CrackLog& log) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& e : log.events()) {
+    h = fnv(&e.time, sizeof e.time, h);
+    h = fnv(&e.step, sizeof e.step, h);
+    h = fnv(&e.id_a, sizeof e.id_a, h);
+    h = fnv(&e.id_b, sizeof e.id_b, h);
+    h = fnv(e.position.data(), 3 * sizeof(double), h);
+    h = fnv(&e.mode, sizeof e.mode, h);
+    h = fnv(&e.term, sizeof e.term, h);
+    h = fnv(&e.ratio, sizeof e.ratio, h);
+    h = fnv(&e.energy, sizeof e.energy, h);
+  }
+  return h;
+}
 
 /// Steps the run n times one step, folding each step's structure loads into o.loads.
 template <class Run>
@@ -70,7 +90,34 @@ Outcome distributed(const ParticleStore<double>& p, const typename Sim::bond_typ
   advance(run, steps - steps / 2, dt, o);
   o.state = run.state_hash();
   if (n == 1) o.intact = run.local().bonds().count_intact();
+  const CrackLog log = run.cracks();
+  o.cracks = crack_hash(log), o.breaks = log.size();
+  o.energy = run.energy();
   return o;
+}
+
+/// Whether two ledgers agree to rounding: every term within 1e-9 of the turnover (the sum of
+/// every term's magnitude). The same terms summed in other orders (other ranks, other
+/// re-assemblies): n eps of the turnover for n <= 1e6 terms is 1e-10.
+bool ledgers_agree(const EnergyLedger& a, const EnergyLedger& b, std::string& why) {
+  const double ta[] = {a.kinetic(),          a.potential,          a.bond_elastic,
+                       a.contact_elastic,    a.work_driven,        a.work_body,
+                       a.dissipated_damping, a.dissipated_viscous, a.dissipated_friction,
+                       a.released_by_breaks};
+  const double tb[] = {b.kinetic(),          b.potential,          b.bond_elastic,
+                       b.contact_elastic,    b.work_driven,        b.work_body,
+                       b.dissipated_damping, b.dissipated_viscous, b.dissipated_friction,
+                       b.released_by_breaks};
+  double turnover = 0, worst = 0;
+  for (int k = 0; k < 10; ++k) turnover += std::abs(ta[k]);
+  int at = -1;
+  for (int k = 0; k < 10; ++k)
+    if (std::abs(ta[k] - tb[k]) > worst) worst = std::abs(ta[k] - tb[k]), at = k;
+  char line[160];
+  std::snprintf(line, sizeof line, "largest difference %.3g J (term %d) of a turnover of %.6g J",
+                worst, at, turnover);
+  why = line;
+  return turnover > 0 && worst <= 1e-9 * turnover;
 }
 
 /// The restart of path on comm, its remaining steps, its outcome (loads: from the half way hash).
@@ -85,6 +132,9 @@ Outcome restarted(const ParticleStore<double>& p, Make make, const domain::HaloN
   o.loads = loads_half;
   advance(*run, steps - steps / 2, dt, o);
   o.state = run->state_hash();
+  const CrackLog log = run->cracks();
+  o.cracks = crack_hash(log), o.breaks = log.size();
+  o.energy = run->energy();
   return o;
 }
 
@@ -121,6 +171,12 @@ void scene_checks(const char* name, const ParticleStore<double>& p,
                              hex(ref.loads);
     expect(o.state == ref.state, line + " (state)");
     expect(o.loads == ref.loads, line + " (structure loads)");
+    std::string why;
+    expect(ledgers_agree(o.energy, ref.energy, why), line + " (energy ledger: " + why + ")");
+    if (me == 0 && threads == 1) std::printf("  energy ledgers agree: %s\n", why.c_str());
+    expect(me != 0 || (o.cracks == ref.cracks && o.breaks == ref.breaks),
+           line + " (crack log: " + std::to_string(o.breaks) + " events, one rank " +
+               std::to_string(ref.breaks) + ")");
     if (me == 0) std::printf("%s\n", line.c_str());
     if (!path.empty()) {
       // the checkpoint restarts on rank 0 alone and on the others, and continues bit for bit
@@ -135,6 +191,9 @@ void scene_checks(const char* name, const ParticleStore<double>& p,
                                " ranks: state " + hex(a.state) + ", loads " + hex(a.loads);
         expect(a.state == ref.state, l2 + " (state)");
         expect(a.loads == ref.loads, l2 + " (structure loads)");
+        expect(mpi::rank_of(part) != 0 || a.cracks == ref.cracks, l2 + " (crack log)");
+        std::string why2;
+        expect(ledgers_agree(a.energy, ref.energy, why2), l2 + " (energy ledger: " + why2 + ")");
         if (mpi::rank_of(part) == 0) std::printf("%s\n", l2.c_str());
       }
       MPI_Comm_free(&part);
@@ -153,8 +212,10 @@ scene::plate::Spec plate_spec() {
 }
 PlateSim make_plate(ParticleStore<double> p) {
   const auto s = plate_spec();
+  SimulationOptions o;
+  o.track_energy = true;
   return PlateSim(std::move(p), scene::plate::contact_law(s), scene::plate::bond_policy(s),
-                  CellList{}, NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{});
+                  CellList{}, NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{}, o);
 }
 
 void plate_checks() {
@@ -187,6 +248,18 @@ void plate_checks() {
       distributed<PlateSim>(p, ids.store, make_plate, needs, steps, dt, MPI_COMM_SELF);
   expect(one.state == plain.state_hash(),
          "plate: one rank " + hex(one.state) + ", the plain Simulation " + hex(plain.state_hash()));
+  std::string why;
+  expect(ledgers_agree(one.energy, plain.energy(), why),
+         "plate: the one-rank ledger is not the plain Simulation's: " + why);
+  if (me == 0)
+    std::printf(
+        "plate: one-rank ledger against the plain Simulation's: %s; balance error %.3g "
+        "J of %.4g J in\n",
+        why.c_str(), plain.energy().total(), plain.energy().work_in());
+  expect(one.cracks == crack_hash(plain.cracks()) && one.breaks == plain.cracks().size(),
+         "plate: the one-rank crack log (" + std::to_string(one.breaks) +
+             " events) is not the plain Simulation's (" + std::to_string(plain.cracks().size()) +
+             ")");
   if (me == 0)
     std::printf(
         "plate: %d of %d bonds intact after %d steps, up to %d contacts; plain "
@@ -207,9 +280,11 @@ scene::LevelIce ice() {
 }
 ConeSim make_cone(ParticleStore<double> p) {
   const auto s = ice();
+  auto so = s.so;
+  so.track_energy = true;
   ConeSim sim(std::move(p), LinearContact<double>(s.ice_ice),
               scene::IceBond(s.bp, MohrCoulomb<double>(s.mc)), CellList{}, s.water(), NoDamping{},
-              VelocityVerlet{}, s.so);
+              VelocityVerlet{}, so);
   sim.add_structure(scene::ConeGeometry{}.at(0, 0), LinearContact<double>(s.ice_steel), "cone");
   return sim;
 }
@@ -229,10 +304,11 @@ void cone_checks() {
   set_threads(1);
   Outcome one = distributed<ConeSim>(p, ids.store, make_cone, needs, steps, dt, MPI_COMM_SELF);
   if (me == 0)
-    std::printf("cone: %d spheres, %d bonds (%d intact at the end), dt %.3g s, %d steps, peak "
-                "|Fx| %.4g N\n",
-                static_cast<int>(p.size()), static_cast<int>(ids.store.size()),
-                static_cast<int>(one.intact), dt, steps, one.peak);
+    std::printf(
+        "cone: %d spheres, %d bonds (%d intact at the end), dt %.3g s, %d steps, peak "
+        "|Fx| %.4g N\n",
+        static_cast<int>(p.size()), static_cast<int>(ids.store.size()),
+        static_cast<int>(one.intact), dt, steps, one.peak);
   expect(one.peak > 100, "cone: the peak load " + std::to_string(one.peak) + " N; want contact");
   scene_checks<ConeSim>("cone", p, ids.store, make_cone, needs, steps, dt);
 }

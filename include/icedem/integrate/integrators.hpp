@@ -51,7 +51,7 @@ template <class S, class D>
 ICEDEM_INLINE double kick_drift(ParticleStore<S>& p, index_t i, S h, KickPart part, S dt,
                                 bool orient, const D& damping) {
   const Motion m = p.motion[static_cast<std::size_t>(i)];
-  if (m == Motion::fixed) return 0.0;
+  if (m == Motion::fixed || m == Motion::ghost) return 0.0;
   const double w = integrated(m) ? kick(p, i, h, damping, part) : 0.0;
   p.x.col(i) += p.v.col(i) * dt;
   if (orient)

@@ -33,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "../sim/energy.hpp"
 #include "../sim/options.hpp"
 #include "bonds.hpp"
 #include "carried.hpp"
@@ -64,7 +65,7 @@ class BondedRun {
             double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
             bool loads_carried = false)
       : BondedRun(std::move(owned), std::move(bonds), std::move(make), std::move(d), halo, needs,
-                  rebuild_every, comm, loads_carried, {}, {}) {}
+                  rebuild_every, comm, loads_carried, {}, {}, 0.0, 0) {}
 
   /// Restarts a run from save_checkpoint's file on this communicator's ranks, however many
   /// wrote it: every rank reads the file, keeps what decomposition d gives it, and the run
@@ -80,7 +81,7 @@ class BondedRun {
     if (pay.rfind(key, 0) != 0)
       throw FormatError(path.string() + ": not a BondedRun checkpoint (its payload is '" + pay +
                         "')");
-    const std::int64_t steps = std::stoll(pay.substr(key.size()));
+    (void)std::stoll(pay.substr(key.size()));  // the count; the clock is the checkpoint's
     const auto& p = whole.particles();
     const int me = rank_of(comm);
     auto share = share_of(p, whole.bonds(), d, me);
@@ -103,10 +104,14 @@ class BondedRun {
                                         static_cast<std::int64_t>(k), h, nowhere, nowhere));
       }
     }
-    std::unique_ptr<BondedRun> r(new BondedRun(
-        std::move(share.particles), std::move(share.bonds), std::move(make), std::move(d), halo,
-        needs, rebuild_every, comm, true, std::move(carried), std::move(states)));
-    r->steps_ = steps;
+    std::unique_ptr<BondedRun> r(new BondedRun(std::move(share.particles), std::move(share.bonds),
+                                               std::move(make), std::move(d), halo, needs,
+                                               rebuild_every, comm, true, std::move(carried),
+                                               std::move(states), whole.time(), whole.steps()));
+    if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
+      for (const auto& e : whole.cracks().events()) r->cracks_.push_back(detail::record(e));
+      r->base_ = running(whole.energy());
+    }
     return r;
   }
 
@@ -120,6 +125,8 @@ class BondedRun {
     auto all = gather(owned_, comm_);
     auto bonds = gather(bonds_, all, comm_);
     const auto carried = gather_items(carried_, comm_);
+    auto cracks_all = gather_items(cracks_, comm_);
+    const EnergyLedger sums = energy();
     if (rank_of(comm_) == 0) {
       Sim whole = make_(std::move(all));
       whole.bonds() = std::move(bonds.store);
@@ -128,6 +135,7 @@ class BondedRun {
       whole.options().contact_sum_order = ContactSumOrder::by_pair;
       if (whole.options().skin < 0) whole.options().skin = skin_;
       put_structures(whole);
+      whole.continue_from(time_, steps_, detail::crack_log(cracks_all), sums);
       whole.initialize_with_loads();  // a serial load continues from the carried loads too
       detail::put_histories(whole, carried, nullptr);
       const std::int64_t n = steps_;
@@ -149,6 +157,7 @@ class BondedRun {
     for (std::int64_t k = 0; k < n; ++k) {
       if (since_ == every_) rebuild();
       sim_->step(dt);
+      collect_cracks();
       reduce_structures();
       ++since_;
       ++steps_;
@@ -191,6 +200,49 @@ class BondedRun {
   [[nodiscard]] std::int64_t repartitions() const noexcept { return repartitions_; }
   /// The decomposition in use.
   [[nodiscard]] const domain::Decomposition& decomposition() const noexcept { return d_; }
+  /// The run's crack log on rank 0: every break once, in the order a serial run commits them
+  /// (by step, then by bond); an empty log elsewhere. Collective.
+  [[nodiscard]] CrackLog cracks() const {
+    auto all = gather_items(cracks_, comm_);
+    return rank_of(comm_) == 0 ? detail::crack_log(std::move(all)) : CrackLog{};
+  }
+  /// The energy ledger of the whole run (SimulationOptions::track_energy in the factory's
+  /// options for the running sums): each rank's Simulation books its owned particles and half
+  /// of every pair and bond it shares with a ghost (Motion::ghost), and the ranks' ledgers are
+  /// summed, the same on every rank; equal to a serial run's to rounding, not bit for bit (the
+  /// sums are taken in another order). Not yet right for structures that move (their work
+  /// reads each rank's part of the load at the end of a step). Collective.
+  [[nodiscard]] EnergyLedger energy() const {
+    const EnergyLedger e = add_running(sim_->energy(), base_);
+    double v[16] = {e.kinetic_translational,
+                    e.kinetic_rotational,
+                    e.contact_elastic,
+                    e.bond_elastic,
+                    e.potential,
+                    e.structure_kinetic,
+                    e.structure_elastic,
+                    e.work_driven,
+                    e.work_structures,
+                    e.work_body,
+                    e.dissipated_damping,
+                    e.dissipated_viscous,
+                    e.dissipated_friction,
+                    e.released_by_breaks,
+                    e.dissipated_structure,
+                    e.carried_in};
+    double t[16];
+    check(MPI_Allreduce(v, t, 16, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+    EnergyLedger r;
+    r.kinetic_translational = t[0], r.kinetic_rotational = t[1], r.contact_elastic = t[2];
+    r.bond_elastic = t[3], r.potential = t[4], r.structure_kinetic = t[5];
+    r.structure_elastic = t[6], r.work_driven = t[7], r.work_structures = t[8];
+    r.work_body = t[9], r.dissipated_damping = t[10], r.dissipated_viscous = t[11];
+    r.dissipated_friction = t[12], r.released_by_breaks = t[13], r.dissipated_structure = t[14];
+    r.carried_in = t[15];
+    return r;
+  }
+  /// The run's clock: simulated time [s] and steps.
+  [[nodiscard]] double time() const { return sim_->time(); }
   /// The intact bonds of the whole run. Collective.
   [[nodiscard]] long long count_intact() const {
     const auto& st = sim_->bonds();
@@ -233,12 +285,16 @@ class BondedRun {
   std::vector<detail::Carried<S>> carried_;
   bool everywhere_ = false;
   std::vector<detail::StructureState<S>> structures_;  ///< to carry (empty: the factory's)
+  double time_ = 0;                                    ///< the run's clock at the last harvest
+  std::vector<detail::CrackRecord> cracks_;  ///< the breaks of the bonds held here (when held)
+  std::size_t seen_ = 0;                     ///< events of the rank's Simulation collected
+  EnergyLedger base_;  ///< the running sums of this rank's earlier Simulations
   Traffic rebuild_t_, refresh_t_;
 
   BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,
             double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
             bool loads_carried, std::vector<detail::Carried<S>> carried,
-            std::vector<detail::StructureState<S>> states)
+            std::vector<detail::StructureState<S>> states, double time, std::int64_t steps)
       : owned_(std::move(owned)),
         bonds_(std::move(bonds)),
         make_(std::move(make)),
@@ -249,7 +305,9 @@ class BondedRun {
         comm_(comm),
         carried_(std::move(carried)),
         everywhere_(true),
-        structures_(std::move(states)) {
+        structures_(std::move(states)),
+        time_(time) {
+    steps_ = steps;
     domain::check_halo(halo, needs);
     if (rebuild_every < 1)
       throw InputError("BondedRun: rebuild_every = " + std::to_string(rebuild_every) +
@@ -302,6 +360,7 @@ class BondedRun {
       b.gb.push_back(p.id[static_cast<std::size_t>(st.b[ku])]);
     }
     bonds_ = std::move(b);
+    time_ = sim_->time();
     // the histories, with where their spheres are (their owners at the assembly receive them)
     carried_.clear();
     everywhere_ = false;
@@ -348,8 +407,9 @@ class BondedRun {
     RankBonds<BS> local = bonds_;
     held_.assign(static_cast<std::size_t>(bonds_.size()), 1);
     rebuild_t_ += copies(to, local);
-    // the particles: owned and ghosts merged in id order (a ghost keeps its motion flags and
-    // mass: the rank steps it, and its owner's state overwrites it after every drift)
+    // the particles: owned and ghosts merged in id order (a ghost keeps its mass, is not
+    // integrated and books nothing in the ledger: Motion::ghost; its owner's state overwrites
+    // it after every drift)
     ParticleStore<S> p = owned_;
     owned_at_.assign(static_cast<std::size_t>(owned_.size()), 0);
     ghost_at_.assign(static_cast<std::size_t>(gh.size()), 0);
@@ -368,6 +428,7 @@ class BondedRun {
     }
     is_owned_.assign(static_cast<std::size_t>(p.size()), 0);
     x_assembled_.resize(3, static_cast<Eigen::Index>(owned_at_.size()));
+    for (const index_t g : ghost_at_) p.set_ghost(g);
     for (std::size_t k = 0; k < owned_at_.size(); ++k) {
       is_owned_[static_cast<std::size_t>(owned_at_[k])] = 1;
       x_assembled_.col(static_cast<Eigen::Index>(k)) = p.x.col(owned_at_[k]);
@@ -388,7 +449,7 @@ class BondedRun {
         local.store.a[ku] = i, local.store.b[ku] = j;
     }
     agree_or_throw(error, comm_);  // every rank stops, not only the one that found it
-    if (sim_) builds_ += sim_->rebuilds();
+    if (sim_) builds_ += sim_->rebuilds(), base_ = add_running(base_, sim_->energy());
     ++assemblies_;
     sim_ = std::make_unique<Sim>(make_(std::move(p)));
     if (!sim_->mounts().empty())
@@ -403,6 +464,8 @@ class BondedRun {
     if (opt.skin < 0) opt.skin = skin_;
     sim_->bonds() = std::move(local.store);
     sim_->invalidate();
+    sim_->continue_from(time_, steps_, {});  // the run's clock; its crack log is cracks_
+    seen_ = 0;
     sim_->set_before_loads([this](ParticleStore<S>& q) {
       refresh_t_ += halo_.refresh(q, owned_at_.data(), q, ghost_at_.data());
     });
@@ -439,6 +502,15 @@ class BondedRun {
     since_ = 0;
   }
 
+  /// The new breaks of the rank's Simulation whose bond this rank holds (lower-id end owned).
+  void collect_cracks() {
+    const auto& ev = sim_->cracks().events();
+    for (; seen_ < ev.size(); ++seen_) {
+      const auto& e = ev[seen_];
+      const index_t i = detail::find_id(sim_->particles(), std::min(e.id_a, e.id_b));
+      if (i >= 0 && is_owned_[static_cast<std::size_t>(i)]) cracks_.push_back(detail::record(e));
+    }
+  }
   void measure_balance() {
     long long mine = owned_.size(), most = 0, all = 0;
     check(MPI_Allreduce(&mine, &most, 1, MPI_LONG_LONG, MPI_MAX, comm_), "MPI_Allreduce");

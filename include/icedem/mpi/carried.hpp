@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../bond/crack_log.hpp"
 #include "../core/error.hpp"
 #include "../particles/particle_store.hpp"
 #include "bonds.hpp"
@@ -42,6 +43,48 @@ struct StructureState {
   Vec3<S> displacement, force, moment;
   index_t contacts;
 };
+
+/// A crack-log event as a plain record (for the exchanges).
+struct CrackRecord {
+  double time;
+  std::int64_t step;
+  id_t a, b;
+  double x[3];
+  std::uint8_t mode, term;
+  double ratio, energy;
+};
+inline CrackRecord record(const CrackEvent& e) {
+  return {e.time,
+          e.step,
+          e.id_a,
+          e.id_b,
+          {e.position.x(), e.position.y(), e.position.z()},
+          static_cast<std::uint8_t>(e.mode),
+          static_cast<std::uint8_t>(e.term),
+          e.ratio,
+          e.energy};
+}
+inline CrackEvent event(const CrackRecord& r) {
+  return {r.time,
+          r.step,
+          r.a,
+          r.b,
+          Vec3<double>(r.x[0], r.x[1], r.x[2]),
+          static_cast<BreakMode>(r.mode),
+          static_cast<BreakTerm>(r.term),
+          r.ratio,
+          r.energy};
+}
+/// The events of every rank in the order a serial run commits them: by step, then by bond,
+/// (lower id, higher id).
+inline CrackLog crack_log(std::vector<CrackRecord> all) {
+  std::sort(all.begin(), all.end(), [](const CrackRecord& x, const CrackRecord& y) {
+    return x.step != y.step ? x.step < y.step : x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+  CrackLog log;
+  for (const auto& r : all) log.add(event(r));
+  return log;
+}
 
 /// The carried histories into sim's lists (after its rebuild): those whose ends are both there
 /// and (owned given) one of them owned. A history the lists cannot take (its pair out of reach,

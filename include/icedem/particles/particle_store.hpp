@@ -18,7 +18,16 @@ enum class Motion : std::uint8_t {
   guided = 3,  ///< horizontal velocity (x, y) prescribed; vertical motion and spin integrated
                ///< from its loads (a far-field edge that pushes a floating sheet but leaves
                ///< heave and pitch free)
+  ghost = 4,   ///< another rank's particle in a distributed run (mpi/bonded_run.hpp): its loads
+               ///< are computed, it is not integrated (its owner's state overwrites it), and
+               ///< the energy ledger books none of it (half of a pair or bond it shares with an
+               ///< owned particle: the owner's rank books the other half). Not checkpointed.
 };
+
+/// The share of a particle's energy terms its simulation books (0 for a ghost, else 1).
+[[nodiscard]] constexpr double ledger_share(Motion m) noexcept {
+  return m == Motion::ghost ? 0.0 : 1.0;
+}
 
 /// Whether the integrator moves the particle from its loads (in at least one direction).
 [[nodiscard]] constexpr bool integrated(Motion m) noexcept {
@@ -80,6 +89,8 @@ class ParticleStore {
   /// Sphere moment of inertia 2/5 m r^2 of particle i.
   [[nodiscard]] S inertia(index_t i) const { return S(0.4) * mass[i] * radius[i] * radius[i]; }
 
+  /// Marks particle i a ghost (Motion::ghost), keeping its mass and motion.
+  void set_ghost(index_t i) { motion[idx(i)] = Motion::ghost; }
   void set_fixed(index_t i) {
     motion[idx(i)] = Motion::fixed;
     v.col(i).setZero();

@@ -41,4 +41,23 @@ struct EnergyLedger {
   [[nodiscard]] double total() const { return stored() + dissipated() - work_in() - carried_in; }
 };
 
+/// The running sums of e (its state functions zero).
+[[nodiscard]] inline EnergyLedger running(const EnergyLedger& e) {
+  EnergyLedger r;
+  r.work_driven = e.work_driven, r.work_structures = e.work_structures, r.work_body = e.work_body;
+  r.dissipated_damping = e.dissipated_damping, r.dissipated_viscous = e.dissipated_viscous;
+  r.dissipated_friction = e.dissipated_friction, r.released_by_breaks = e.released_by_breaks;
+  r.dissipated_structure = e.dissipated_structure, r.carried_in = e.carried_in;
+  return r;
+}
+/// The running sums of a and b added (a's state functions kept).
+[[nodiscard]] inline EnergyLedger add_running(EnergyLedger a, const EnergyLedger& b) {
+  a.work_driven += b.work_driven, a.work_structures += b.work_structures;
+  a.work_body += b.work_body, a.dissipated_damping += b.dissipated_damping;
+  a.dissipated_viscous += b.dissipated_viscous, a.dissipated_friction += b.dissipated_friction;
+  a.released_by_breaks += b.released_by_breaks;
+  a.dissipated_structure += b.dissipated_structure, a.carried_in += b.carried_in;
+  return a;
+}
+
 }  // namespace icedem

@@ -108,6 +108,12 @@ class Simulation {
     return bonds_.topo;
   }
   [[nodiscard]] const CrackLog& cracks() const noexcept { return cracks_; }
+  /// Takes over a longer run's clock, crack log and the energy ledger's running sums (a
+  /// distributed run's rank re-assembled, or its whole state gathered: mpi/bonded_run.hpp).
+  void continue_from(double time, std::int64_t steps, CrackLog log, EnergyLedger sums = {}) {
+    time_ = time, step_ = steps, cracks_ = std::move(log);
+    ledger_ = running(sums);
+  }
   [[nodiscard]] const Contact& contact_law() const noexcept { return contact_; }
   [[nodiscard]] const Bond& bond_model() const noexcept { return bond_; }
   [[nodiscard]] const Body& body_forces() const noexcept { return body_; }

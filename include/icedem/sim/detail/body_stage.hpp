@@ -41,6 +41,7 @@ void accumulate_boundary_work(const Body& body, const ParticleStore<S>& p,
   double wd = 0, wb = 0;
   for (index_t i = 0; i < p.size(); ++i) {
     const Motion m = p.motion[static_cast<std::size_t>(i)];
+    if (m == Motion::ghost) continue;  // its owner books it
     if (m == Motion::driven) {
       // the agent holds the particle on its path against every load on it (the potential of
       // conservative body forces is in the ledger's potential term)

@@ -289,7 +289,7 @@ class BondStage {
       // the break acts in this step: its loads come off the particles before the last kick
       if constexpr (requires { model.withdraw(store, p, k); })
         released += 0.5 * static_cast<double>(dt) * model.withdraw(store, p, k);
-      ledger.released_by_breaks += released;
+      ledger.released_by_breaks += share(p.motion, k) * released;
       model.release(store, k);
       pending_[static_cast<std::size_t>(k)] = 0;
     }
@@ -321,11 +321,20 @@ class BondStage {
     clear_pending();
   }
 
-  [[nodiscard]] double energy(const Bond& model) const {
+  /// The elastic energy of the intact bonds (a bond with a ghost end: half).
+  [[nodiscard]] double energy(const Bond& model, const std::vector<Motion>& motion) const {
     double be = 0;
     for (index_t k = 0; k < store.size(); ++k)
-      if (intact(k)) be += model.energy(store, k);
+      if (intact(k)) be += share(motion, k) * model.energy(store, k);
     return be;
+  }
+  /// The share of bond k's energy terms the simulation books: the mean of its ends' shares.
+  [[nodiscard]] double share(const std::vector<Motion>& motion, index_t k) const {
+    const auto ku = static_cast<std::size_t>(k);
+    const Motion ma = motion[static_cast<std::size_t>(store.a[ku])],
+                 mb = motion[static_cast<std::size_t>(store.b[ku])];
+    if (ma != Motion::ghost && mb != Motion::ghost) return 1.0;
+    return 0.5 * (ledger_share(ma) + ledger_share(mb));
   }
   /// Intact bonds per particle.
   [[nodiscard]] std::vector<int> intact_counts(index_t n) const {

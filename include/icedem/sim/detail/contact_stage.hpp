@@ -350,6 +350,13 @@ class ContactStage {
     const auto it = std::lower_bound(r0, r1, b);
     return it != r1 && *it == b ? static_cast<index_t>(it - l.nbr.begin()) : index_t{-1};
   }
+  /// The share of pair (i, j)'s energy terms the simulation books: the mean of its spheres'.
+  static double share(const ParticleStore<S>& p, index_t i, index_t j) {
+    const Motion mi = p.motion[static_cast<std::size_t>(i)],
+                 mj = p.motion[static_cast<std::size_t>(j)];
+    if (mi != Motion::ghost && mj != Motion::ghost) return 1.0;
+    return 0.5 * (ledger_share(mi) + ledger_share(mj));
+  }
   /// keep[q] = !skip(i, j) for every entry q of l (on the team).
   template <class Skip>
   static void excluded(const NeighborList& l, index_t n, Skip&& skip,
@@ -388,7 +395,8 @@ class ContactStage {
     const S d2 = dot3(d, d);
     if (d2 >= rsum * rsum) {
       Eigen::Map<Vec3<S>> hm(hp);
-      if constexpr (Energy) sum.df += static_cast<double>(law.separation_energy(Vec3<S>(hm)));
+      if constexpr (Energy)
+        sum.df += share(p, i, j) * static_cast<double>(law.separation_energy(Vec3<S>(hm)));
       hm.setZero();
       return;
     }
@@ -429,9 +437,10 @@ class ContactStage {
     }
     ++sum.active;
     if constexpr (Energy) {
-      sum.el += static_cast<double>(cf.elastic);
-      sum.dv += static_cast<double>(cf.dissipated_viscous);
-      sum.df += static_cast<double>(cf.dissipated_friction);
+      const double w = share(p, i, j);
+      sum.el += w * static_cast<double>(cf.elastic);
+      sum.dv += w * static_cast<double>(cf.dissipated_viscous);
+      sum.df += w * static_cast<double>(cf.dissipated_friction);
     }
   }
 };

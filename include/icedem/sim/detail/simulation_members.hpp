@@ -230,6 +230,7 @@ EnergyLedger ICEDEM_SIMULATION::energy() const {
   EnergyLedger e = ledger_;
   double kt = 0, kr = 0, pot = 0;
   for (index_t i = 0; i < p_.size(); ++i) {
+    if (p_.motion[static_cast<std::size_t>(i)] == Motion::ghost) continue;  // its owner's
     kt += 0.5 * static_cast<double>(p_.mass[i] * p_.v.col(i).squaredNorm());
     kr += 0.5 * static_cast<double>(p_.inertia(i) * p_.omega.col(i).squaredNorm());
     pot += static_cast<double>(body_.potential(detail::body_state(p_, i)));
@@ -240,7 +241,7 @@ EnergyLedger ICEDEM_SIMULATION::energy() const {
   e.contact_elastic = contacts_.elastic + structures_.elastic;
   e.structure_kinetic = structures_.mount_kinetic();
   e.structure_elastic = structures_.mount_spring();
-  if constexpr (bonded) e.bond_elastic = bonds_.energy(bond_);
+  if constexpr (bonded) e.bond_elastic = bonds_.energy(bond_, p_.motion);
   return e;
 }
 

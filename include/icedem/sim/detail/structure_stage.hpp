@@ -70,9 +70,10 @@ class StructureOf final : public StructureModel<S> {
           const index_t i = s.candidates[static_cast<std::size_t>(q)];
           auto sp = g_.closest(Vec3<S>(p.x.col(i) - s.displacement));
           const S delta = p.radius[i] - sp.distance;
+          const double w = ledger_share(p.motion[static_cast<std::size_t>(i)]);
           if (delta <= S(0)) {
             if constexpr (Energy)
-              acc.df += static_cast<double>(law_.separation_energy(s.history.col(q)));
+              acc.df += w * static_cast<double>(law_.separation_energy(s.history.col(q)));
             s.history.col(q).setZero();
             s.buf_force.col(q).setZero();
             return;
@@ -98,9 +99,9 @@ class StructureOf final : public StructureModel<S> {
           s.buf_point.col(q) = xc;
           ++acc.count;
           if constexpr (Energy) {
-            acc.el += static_cast<double>(cf.elastic);
-            acc.dv += static_cast<double>(cf.dissipated_viscous);
-            acc.df += static_cast<double>(cf.dissipated_friction);
+            acc.el += w * static_cast<double>(cf.elastic);
+            acc.dv += w * static_cast<double>(cf.dissipated_viscous);
+            acc.df += w * static_cast<double>(cf.dissipated_friction);
           }
         });
     return sums;
