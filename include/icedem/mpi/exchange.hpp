@@ -103,9 +103,11 @@ inline void offsets(const std::vector<int>& counts, std::vector<std::size_t>& fr
 }  // namespace detail
 
 /// Sends out[r] to rank r and returns what every rank sent here, concatenated in rank order;
-/// from[r] is where rank r's part begins (from[size] = the total). Collective.
+/// from[r] is where rank r's part begins (from[size] = the total). known: the bytes each rank
+/// sends here, where the caller knows them (one collective instead of two). Collective.
 inline std::vector<std::byte> all_to_all(const std::vector<std::vector<std::byte>>& out,
-                                         std::vector<std::size_t>& from, MPI_Comm comm) {
+                                         std::vector<std::size_t>& from, MPI_Comm comm,
+                                         const std::vector<int>* known = nullptr) {
   const int n = size_of(comm);
   if (static_cast<int>(out.size()) != n)
     throw InputError("all_to_all: " + std::to_string(out.size()) + " messages for " +
@@ -122,7 +124,10 @@ inline std::vector<std::byte> all_to_all(const std::vector<std::vector<std::byte
     sc[static_cast<std::size_t>(r)] = static_cast<int>(m.size());
     send.insert(send.end(), m.begin(), m.end());
   }
-  check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+  if (known && static_cast<int>(known->size()) == n)
+    rc = *known;
+  else
+    check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm), "MPI_Alltoall");
   detail::offsets(rc, from, rd, "all_to_all");
   std::vector<std::byte> recv(from.back());
   // a zero-length vector's data() may be null; MPI wants a valid pointer either way
@@ -262,6 +267,15 @@ class Halo {
       for (const int r : near)
         if (r != me) send_[static_cast<std::size_t>(r)].push_back(i);
     }
+    // how many ghosts each rank sends here: refresh() then needs one collective, not two
+    {
+      std::vector<int> sc(static_cast<std::size_t>(n)), rc(static_cast<std::size_t>(n));
+      for (int r = 0; r < n; ++r)
+        sc[static_cast<std::size_t>(r)] =
+            static_cast<int>(send_[static_cast<std::size_t>(r)].size());
+      check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+      recv_items_ = std::move(rc);
+    }
     Traffic t;
     std::vector<std::size_t> from;
     const auto recv = detail::send_items(p, send_, from, t, comm);
@@ -306,7 +320,10 @@ class Halo {
       ++t.messages_sent;
     }
     std::vector<std::size_t> from;
-    const auto recv = all_to_all(out, from, comm_);
+    std::vector<int> known(recv_items_.size());
+    for (std::size_t r = 0; r < known.size(); ++r)
+      known[r] = recv_items_[r] * static_cast<int>(state_bytes());
+    const auto recv = all_to_all(out, from, comm_, &known);
     if (recv.size() != place_.size() * state_bytes())
       throw SimulationError("Halo::refresh: " + std::to_string(recv.size()) +
                             " bytes arrived for " + std::to_string(place_.size()) +
@@ -332,6 +349,7 @@ class Halo {
   int fields_ = 3;  ///< x, v, omega (and f: with_loads)
   MPI_Comm comm_ = MPI_COMM_NULL;
   std::vector<std::vector<index_t>> send_;
+  std::vector<int> recv_items_;  ///< ghosts from each rank (build)
   std::vector<index_t> place_;
 };
 
