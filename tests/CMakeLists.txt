@@ -212,10 +212,26 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
       if(np GREATER 2)
         list(APPEND _env "OMPI_MCA_mpi_yield_when_idle=1")
       endif()
-      set_tests_properties(mpi.${_name}.np${np} PROPERTIES LABELS "mpi" TIMEOUT 300
+      # the contact scenes on 4 oversubscribed ranks take minutes under the sanitizers; their
+      # code paths run on 2 ranks there (heavy: left out of the asan workflow)
+      set(_labels "mpi")
+      if(_name STREQUAL "test_contact_run" AND np GREATER 2)
+        set(_labels "mpi;heavy")
+      endif()
+      set_tests_properties(mpi.${_name}.np${np} PROPERTIES LABELS "${_labels}" TIMEOUT 300
         ENVIRONMENT "${_env}")
     endforeach()
   endforeach()
+  # the programs under mpirun: cone_ice and benchmark_plate on 1 and 2 ranks, the same bits
+  if(ICEDEM_BUILD_EXAMPLES)
+    add_test(NAME mpi.programs.cone_ice_and_benchmark_plate_np1_np2
+             COMMAND "${CMAKE_COMMAND}" -D "MPIEXEC=${MPIEXEC_EXECUTABLE}"
+                     -D "BIN=${CMAKE_BINARY_DIR}/bin"
+                     -D "WORK=${ICEDEM_TEST_OUTPUT_DIR}/mpi_programs"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/mpi/programs.cmake")
+    set_tests_properties(mpi.programs.cone_ice_and_benchmark_plate_np1_np2 PROPERTIES
+      LABELS "mpi" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+  endif()
 elseif(_mpi_tests)
   message(STATUS "icedem: MPI not found, the MPI tests are not built")
 endif()

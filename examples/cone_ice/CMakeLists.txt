@@ -3,4 +3,4 @@
 cmake_minimum_required(VERSION 3.20)
 project(icedem_example_cone_ice LANGUAGES CXX)
 include("${CMAKE_CURRENT_SOURCE_DIR}/../common/example.cmake")
-icedem_example(cone_ice)
+icedem_example(cone_ice MPI)

@@ -8,6 +8,13 @@
 // maximum, breaking-event peaks, breaking frequency, broken-piece sizes) and set beside
 // ISO 19906 (Croasdale and Ralston) for the same inputs. The scene is the library's
 // (scene/level_ice.hpp); this program reads the options, runs it and reports.
+//
+// Under mpirun -np N (built where icedem::mpi exists) the same command runs the scene
+// distributed (mpi/bonded_run.hpp, docs/distributed.md): every rank builds the sheet, keeps its
+// share of a recursive bisection, and the run is bitwise the same on any N (the state hash and
+// loads.csv say so); rank 0 writes the records, the summary and the plot. Not yet there:
+// --inflow, a compliant cone, --vtk-every, checkpoints and --seeds > 1 (refused by name).
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <icedem/analysis/response.hpp>
@@ -15,10 +22,14 @@
 #include <icedem/scene/inflow.hpp>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "common/checkpointing.hpp"
 #include "common/ice_options.hpp"
+#ifdef ICEDEM_EXAMPLE_MPI
+#include <icedem/mpi/bonded_run.hpp>
+#endif
 
 using namespace icedem;
 namespace fs = std::filesystem;
@@ -37,6 +48,99 @@ struct SeedResult {
 double tensile_share(std::size_t t, std::size_t s) {
   return t + s > 0 ? static_cast<double>(t) / static_cast<double>(t + s) : std::nan("");
 }
+
+/// Whether a launcher (mpirun) started this process: the run is then distributed.
+bool distributed() {
+#ifdef ICEDEM_EXAMPLE_MPI
+  return mpi::launched_size() > 0;
+#else
+  return false;
+#endif
+}
+
+/// This process's rank in a distributed run (0 otherwise).
+int world_rank() {
+#ifdef ICEDEM_EXAMPLE_MPI
+  int up = 0;
+  MPI_Initialized(&up);
+  if (up) return mpi::rank_of(MPI_COMM_WORLD);
+#endif
+  return 0;
+}
+
+#ifdef ICEDEM_EXAMPLE_MPI
+/// The time loop of scene::run_recorded on every rank of MPI_COMM_WORLD: the sheet sim (built
+/// whole on every rank, its bonds' strength scatter drawn) is shared out by recursive bisection
+/// and stepped as a BondedRun; the cone's load (summed over the ranks in id order) is recorded
+/// on every rank alike, rank 0 writing it. Afterwards rank 0's sim is the whole run gathered
+/// (its particles, bonds, crack log and ledger: what the report reads) and true is returned;
+/// the other ranks get false (nothing more to do).
+template <class Sim, class Shape, class Damping>
+bool run_distributed(const cli::IceScene& sc, std::unique_ptr<Sim>& sim, const Shape& shape,
+                     Damping damping, const cli::StepPlan& plan, load::LoadRecorder& rec,
+                     scene::RunResult& r) {
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const int me = mpi::rank_of(comm), np = mpi::size_of(comm);
+  sim->initialize();  // the strength scatter: bond fields, they travel with the bonds
+  auto make = [&sc, shape, damping](ParticleStore<double> p) {
+    Sim s(std::move(p), LinearContact<double>(sc.ice_ice),
+          typename Sim::bond_type(sc.bp, MohrCoulomb<double>(sc.mc)), CellList{}, sc.water(),
+          damping, VelocityVerlet{}, sc.so);
+    s.add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+    return s;
+  };
+  const auto& p = sim->particles();
+  const auto& b = sim->bonds();
+  double longest = 0;
+  for (index_t k = 0; k < b.size(); ++k)
+    longest = std::max(longest, (p.x.col(b.b[static_cast<std::size_t>(k)]) -
+                                 p.x.col(b.a[static_cast<std::size_t>(k)]))
+                                    .norm());
+  const double rmax = p.radius.maxCoeff();
+  // the halo: the longest bond (5 % of stretch beyond its length now) or the contact range, and
+  // 0.4 r_max of motion (both spheres) between migrations every 25 steps: pieces up to 16 m/s
+  // at dt = 2.5e-5 s; a faster run is refused by name
+  const domain::HaloNeeds needs{1.05 * longest, 2 * rmax, 0.4 * rmax};
+  const auto d = domain::Decomposition::rcb(p.x, np);
+  auto share = mpi::share_of(p, b, d, me);
+  mpi::BondedRun<Sim> run(std::move(share.particles), std::move(share.bonds), make, d,
+                          needs.width(), needs, 25, comm);
+  run.set_rebalance(1.1);  // the sheet drifts through the cuts
+  r.vmax = 0;
+  r.energy_start = run.energy();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t report = std::max<std::int64_t>(1, plan.steps / 10);
+  for (std::int64_t st = 1; st <= plan.steps; ++st) {
+    run.run(1, plan.dt.dt);
+    const Sim& local = run.local();
+    rec.accumulate(local);
+    if (st % plan.every == 0) {
+      rec.sample(local, static_cast<std::size_t>(run.breaks()));
+      const auto& q = local.particles();  // owned and ghosts: a ghost is no free particle
+      for (index_t i = 0; i < q.size(); ++i)
+        if (q.motion[static_cast<std::size_t>(i)] == Motion::free)
+          r.vmax = std::max(r.vmax, q.v.col(i).norm());
+    }
+    if (!sc.quiet && me == 0 && st % report == 0)
+      std::cerr << "  cone: t = " << local.time() << " s, F_x = " << local.structure(0).force.x()
+                << " N, "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s wall, " << np << " ranks\n";
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.close();
+  r.close_books(run.energy());
+  double vmax = r.vmax;
+  mpi::check(MPI_Allreduce(&vmax, &r.vmax, 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+  if (!sc.quiet && me == 0)
+    cli::info() << "cone_ice: " << np << " ranks, " << run.repartitions()
+                << " re-partitions, imbalance " << run.imbalance() << " at the last migration\n";
+  auto whole = run.gather_whole();
+  if (me != 0) return false;
+  sim = std::move(whole);
+  return true;
+}
+#endif
 
 /// One run of the scene: the simulation, its records, plot and summary in sc.out.
 int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, SeedResult& res) {
@@ -60,45 +164,58 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     // a compliant cone: the leg on a linear oscillator in x and y (--structure-frequency)
     if (sc.compliant()) sim->add_mount(sc.mount_params(), {cone});
     const auto plan = cli::plan_steps(sc, *sim, sc.duration);
-    load::LoadRecorder rec({cone}, {sc.out / "loads.csv"});
+    // distributed: every rank records, rank 0 writes
+    const bool writes = world_rank() == 0;
+    load::LoadRecorder rec({cone}, {writes ? sc.out / "loads.csv" : fs::path{}});
     std::unique_ptr<load::ResponseRecorder> resp;
     if (sc.compliant()) resp = std::make_unique<load::ResponseRecorder>(0, sc.out / "response.csv");
     scene::RunResult run;
-    // --checkpoint-every / --restart (docs/checkpoint.md): the checkpoint carries the
-    // configuration and the record so far, so a restarted run reports the whole run
-    const std::int64_t start =
-        cli::apply_checkpointing(o, *sim, sc.out, cli::ice_configuration(o, Ls, W), [&] {
-          cli::Payload p;
-          p.put("recorder", rec.state());
-          p.put("run", run.state());
-          if (resp) p.put("response", resp->state());
-          return p.str();
-        });
-    if (start > 0) {
-      cli::restore_records(sim->restored_payload(), rec, run);
-      if (resp) {
-        cli::restore_response(sim->restored_payload(), *resp);
-        // the checkpoint was written inside its step, before that step's records
-        if (start % plan.every == 0) resp->sample(*sim);
-      }
+    std::int64_t start = 0;
+#ifdef ICEDEM_EXAMPLE_MPI
+    if (distributed()) {
+      if (!sc.quiet)
+        cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
+                    << sim->bonds().size() << " bonds, " << plan.describe() << "\n";
+      cli::start_log();
+      if (!run_distributed(sc, sim, shape, damping, plan, rec, run)) return 0;
     }
-    if (!sc.quiet)
-      cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
-                  << sim->bonds().size() << " bonds, " << plan.describe()
-                  << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
-                  << "\n";
-    io::FrameSeries<Sim> frames(sc.out, sc.vtk_every, *sim, start > 0);
-    if (sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
-    cli::start_log();
-    auto progress = cli::ice_progress<Sim>(sc, plan, "cone", cone);
-    scene::run_recorded(
-        *sim, plan.steps, plan.dt.dt, plan.every, rec, &frames,
-        [&](const Sim& s) {
-          if (resp && s.steps() % plan.every == 0) resp->sample(s);
-          progress(s);
-        },
-        run, start > 0, between);
-    if (resp) resp->close();
+#endif
+    if (!distributed()) {
+      // --checkpoint-every / --restart (docs/checkpoint.md): the checkpoint carries the
+      // configuration and the record so far, so a restarted run reports the whole run
+      start = cli::apply_checkpointing(o, *sim, sc.out, cli::ice_configuration(o, Ls, W), [&] {
+        cli::Payload p;
+        p.put("recorder", rec.state());
+        p.put("run", run.state());
+        if (resp) p.put("response", resp->state());
+        return p.str();
+      });
+      if (start > 0) {
+        cli::restore_records(sim->restored_payload(), rec, run);
+        if (resp) {
+          cli::restore_response(sim->restored_payload(), *resp);
+          // the checkpoint was written inside its step, before that step's records
+          if (start % plan.every == 0) resp->sample(*sim);
+        }
+      }
+      if (!sc.quiet)
+        cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
+                    << sim->bonds().size() << " bonds, " << plan.describe()
+                    << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string())
+                    << "\n";
+      io::FrameSeries<Sim> frames(sc.out, sc.vtk_every, *sim, start > 0);
+      if (sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
+      cli::start_log();
+      auto progress = cli::ice_progress<Sim>(sc, plan, "cone", cone);
+      scene::run_recorded(
+          *sim, plan.steps, plan.dt.dt, plan.every, rec, &frames,
+          [&](const Sim& s) {
+            if (resp && s.steps() % plan.every == 0) resp->sample(s);
+            progress(s);
+          },
+          run, start > 0, between);
+      if (resp) resp->close();
+    }
 
     // the statistics leave out the first impact of the square-cut edge (the sheet's first
     // 2 h of travel): it is an artefact of the start, not a breaking cycle
@@ -214,6 +331,9 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     j.set("bond_tensile_strength_pa", sc.mc.tensile_strength);
     j.set("bond_shear_strength_pa", sc.mc.shear_strength);
     cli::put_ice_run(j, sc, *sim, plan, run, start);
+#ifdef ICEDEM_EXAMPLE_MPI
+    if (distributed()) j.set("ranks", mpi::size_of(MPI_COMM_WORLD));
+#endif
     if (!sc.no_plot)
       cli::plot(
           fs::path(ICEDEM_EXAMPLE_DIR) / "plot.py",
@@ -275,6 +395,36 @@ int main(int argc, char** argv) {
                          "--sheet-length = " + cli::Json::num(Ls) +
                              " m, --sheet-width = " + cli::Json::num(W) + " m (the sheet)");
     const auto seeds = static_cast<std::size_t>(o.integer("seeds", 1, 1000));
+#ifdef ICEDEM_EXAMPLE_MPI
+    if (distributed()) {
+      // what the distributed run does not do yet, refused by name before MPI starts
+      auto refuse = [](const std::string& what) {
+        throw cli::UsageError(what + ": not under mpirun yet (docs/distributed.md)");
+      };
+      if (sc.inflow) refuse("--inflow");
+      if (sc.compliant()) refuse("--structure-frequency (a compliant cone)");
+      if (sc.vtk_every > 0) refuse("--vtk-every = " + o.str("vtk-every"));
+      if (o.integer("checkpoint-every", 0, 1LL << 40) > 0)
+        refuse("--checkpoint-every = " + o.str("checkpoint-every"));
+      if (!o.str("restart").empty()) refuse("--restart");
+      if (seeds > 1) refuse("--seeds = " + o.str("seeds"));
+      mpi::Session session;
+      // every rank has prepared <out> (it clears stale temporary files there) before any rank
+      // writes into it
+      mpi::check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+      cli::IceScene mine = sc;
+      if (world_rank() != 0) mine.quiet = true, mine.no_plot = true;
+      try {
+        SeedResult r;
+        return run_seed(o, mine, Ls, W, r);
+      } catch (const std::exception& e) {  // one rank's failure must not leave others waiting
+        const bool input =
+            dynamic_cast<const cli::UsageError*>(&e) || dynamic_cast<const icedem::InputError*>(&e);
+        std::cerr << "cone_ice: rank " << world_rank() << ": " << e.what() << "\n";
+        MPI_Abort(MPI_COMM_WORLD, input ? 2 : 1);
+      }
+    }
+#endif
     if (seeds == 1) {
       SeedResult r;
       return run_seed(o, sc, Ls, W, r);

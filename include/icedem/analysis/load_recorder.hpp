@@ -52,6 +52,12 @@ class LoadRecorder {
   /// Closes the step group: one row per structure.
   template <class Sim>
   void sample(const Sim& sim) {
+    sample(sim, sim.cracks().size());
+  }
+  /// sample() with the run's count of broken bonds given (a distributed run's: its ranks'
+  /// Simulations each log only their part).
+  template <class Sim>
+  void sample(const Sim& sim, std::size_t broken) {
     if (n_ == 0) return;
     const auto n = static_cast<double>(n_);  // (divided, not times 1 / n)
     t_.push_back(sim.time());
@@ -60,7 +66,7 @@ class LoadRecorder {
       const auto& c = sim.structure(ids_[k]);
       if (csv_[k])
         csv_[k]->row({sim.time(), f.x(), f.y(), f.z(), acc_[k].my / n,
-                      static_cast<double>(c.contacts), static_cast<double>(sim.cracks().size())});
+                      static_cast<double>(c.contacts), static_cast<double>(broken)});
       series_[k].fx.push_back(f.x());
       series_[k].fy.push_back(f.y());
       series_[k].fz.push_back(f.z());

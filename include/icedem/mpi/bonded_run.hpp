@@ -121,30 +121,41 @@ class BondedRun {
   /// same scene can load it. The file is written atomically and complete when this returns on
   /// any rank. Collective.
   void save_checkpoint(const std::filesystem::path& path) {
+    auto whole = gather_whole();
+    if (whole) {
+      const std::int64_t n = steps_;
+      whole->options().checkpoint_payload = [n] { return "BondedRun steps " + std::to_string(n); };
+      whole->save_checkpoint(path);
+    }
+    check(MPI_Barrier(comm_), "MPI_Barrier");
+    // the run goes on re-assembled, as its restart does: the same neighbour-list builds either way
+    assemble(false);
+  }
+
+  /// The whole run as one Simulation on rank 0 (null elsewhere): the particles in id order, the
+  /// bonds in id-pair order, the tangential histories, the structures' state, the clock, the
+  /// crack log and the ledger's running sums, initialised with the carried loads (by-bond and
+  /// by-pair order): its state_hash() is the run's, its energy() the run's ledger, and it could
+  /// go on stepping serially. The run itself continues unchanged. Collective.
+  std::unique_ptr<Sim> gather_whole() {
     harvest();
     auto all = gather(owned_, comm_);
     auto bonds = gather(bonds_, all, comm_);
     const auto carried = gather_items(carried_, comm_);
     auto cracks_all = gather_items(cracks_, comm_);
     const EnergyLedger sums = energy();
-    if (rank_of(comm_) == 0) {
-      Sim whole = make_(std::move(all));
-      whole.bonds() = std::move(bonds.store);
-      whole.invalidate();
-      whole.options().bond_sum_order = BondSumOrder::by_bond;
-      whole.options().contact_sum_order = ContactSumOrder::by_pair;
-      if (whole.options().skin < 0) whole.options().skin = skin_;
-      put_structures(whole);
-      whole.continue_from(time_, steps_, detail::crack_log(cracks_all), sums);
-      whole.initialize_with_loads();  // a serial load continues from the carried loads too
-      detail::put_histories(whole, carried, nullptr);
-      const std::int64_t n = steps_;
-      whole.options().checkpoint_payload = [n] { return "BondedRun steps " + std::to_string(n); };
-      whole.save_checkpoint(path);
-    }
-    check(MPI_Barrier(comm_), "MPI_Barrier");
-    // the run goes on re-assembled, as its restart does: the same neighbour-list builds either way
-    assemble(false);
+    if (rank_of(comm_) != 0) return nullptr;
+    auto whole = std::make_unique<Sim>(make_(std::move(all)));
+    whole->bonds() = std::move(bonds.store);
+    whole->invalidate();
+    whole->options().bond_sum_order = BondSumOrder::by_bond;
+    whole->options().contact_sum_order = ContactSumOrder::by_pair;
+    if (whole->options().skin < 0) whole->options().skin = skin_;
+    put_structures(*whole);
+    whole->continue_from(time_, steps_, detail::crack_log(std::move(cracks_all)), sums);
+    whole->initialize_with_loads();  // a serial load continues from the carried loads too
+    detail::put_histories(*whole, carried, nullptr);
+    return whole;
   }
 
   // the rank's Simulation calls back into this object (the ghost refresh): it stays in place
@@ -241,6 +252,12 @@ class BondedRun {
     r.carried_in = t[15];
     return r;
   }
+  /// The bonds broken so far in the whole run (the crack log's size). Collective.
+  [[nodiscard]] long long breaks() const {
+    long long mine = static_cast<long long>(cracks_.size()), all = 0;
+    check(MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
+    return all;
+  }
   /// The run's clock: simulated time [s] and steps.
   [[nodiscard]] double time() const { return sim_->time(); }
   /// The intact bonds of the whole run. Collective.
@@ -278,6 +295,7 @@ class BondedRun {
   std::unique_ptr<Sim> sim_;
   std::vector<index_t> owned_at_, ghost_at_;  ///< local index of owned particle i, of ghost k
   std::vector<std::uint8_t> held_;            ///< local bond k is held here (not a copy)
+  RankBonds<BS> parked_;                      ///< broken bonds held here, outside the Simulation
   std::vector<std::uint8_t> is_owned_;        ///< local particle i is owned here
   Mat3X<S> x_assembled_;                      ///< the owned particles' positions at assembly
   /// Histories to carry into the next assembly: those this rank holds (a contact whose lower-id
@@ -359,7 +377,11 @@ class BondedRun {
       b.ga.push_back(p.id[static_cast<std::size_t>(st.a[ku])]);
       b.gb.push_back(p.id[static_cast<std::size_t>(st.b[ku])]);
     }
-    bonds_ = std::move(b);
+    field::append(b.store, parked_.store, static_cast<std::size_t>(b.size()),
+                  static_cast<std::size_t>(parked_.size()));
+    b.ga.insert(b.ga.end(), parked_.ga.begin(), parked_.ga.end());
+    b.gb.insert(b.gb.end(), parked_.gb.begin(), parked_.gb.end());
+    bonds_ = std::move(b);  // parked_ stays until the next assembly sets it aside anew
     time_ = sim_->time();
     // the histories, with where their spheres are (their owners at the assembly receive them)
     carried_.clear();
@@ -394,6 +416,16 @@ class BondedRun {
     }
     rebuild_t_ += halo_.build(owned_, d_, halo_w_, comm_, Sim::contacts_on);
     const auto& gh = halo_.ghosts;
+    // broken bonds are inert (their loads released, never updated again, no topology reads
+    // them): they stay aside on the rank that holds them, and only the intact ones enter its
+    // Simulation (a broken bond's ends may have drifted any distance apart)
+    {
+      std::vector<index_t> live, dead;
+      for (index_t k = 0; k < bonds_.size(); ++k)
+        (bonds_.store.intact[static_cast<std::size_t>(k)] ? live : dead).push_back(k);
+      parked_ = subset(bonds_, dead);
+      bonds_ = subset(bonds_, live);
+    }
     // copies: a held bond whose higher-id end is a ghost here goes to that ghost's owner
     const int n = size_of(comm_);
     std::vector<std::vector<index_t>> to(static_cast<std::size_t>(n));
@@ -555,6 +587,18 @@ class BondedRun {
     if (sim_->structures().empty()) return;
     detail::sum_structure_terms(
         *sim_, all_gather_items(detail::structure_terms(*sim_, is_owned_), refresh_t_, comm_));
+  }
+
+  /// The bonds `keep` of r.
+  static RankBonds<BS> subset(const RankBonds<BS>& r, const std::vector<index_t>& keep) {
+    RankBonds<BS> out;
+    out.store = r.store;
+    field::select(out.store, keep, static_cast<std::size_t>(r.size()));
+    for (const index_t k : keep) {
+      out.ga.push_back(r.ga[static_cast<std::size_t>(k)]);
+      out.gb.push_back(r.gb[static_cast<std::size_t>(k)]);
+    }
+    return out;
   }
 
   /// Sends copies of the held bonds to[r] to rank r and appends those that arrive to `local`

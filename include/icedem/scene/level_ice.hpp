@@ -241,6 +241,14 @@ struct RunResult {
   double vmax = 0;    ///< fastest free particle at the samples [m/s]
   double energy_balance_error = 0;
   EnergyLedger energy_start, energy_end;  ///< the ledger before the first and after the last step
+  /// The books at the end: the ledger e, and how far its total drifted from the start's, over
+  /// the turnover (what was dissipated, worked in and carried in).
+  void close_books(const EnergyLedger& e) {
+    energy_end = e;
+    const double turnover = e.dissipated() + std::abs(e.work_in()) + std::abs(e.carried_in);
+    energy_balance_error =
+        turnover > 0 ? std::abs(e.total() - energy_start.total()) / turnover : 0.0;
+  }
   [[nodiscard]] std::string state() const {
     std::string b(sizeof vmax + sizeof energy_start, '\0');
     std::memcpy(b.data(), &vmax, sizeof vmax);
@@ -293,7 +301,6 @@ void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
     r.vmax = 0;
     r.energy_start = sim.energy();
   }
-  const double e0_total = r.energy_start.total();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t st = sim.steps() + 1; st <= steps; ++st) {
     sim.step(dt);
@@ -303,10 +310,7 @@ void run_recorded(Sim& sim, std::int64_t steps, double dt, std::int64_t every,
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.close();
-  const auto e = sim.energy();
-  r.energy_end = e;
-  const double turnover = e.dissipated() + std::abs(e.work_in()) + std::abs(e.carried_in);
-  r.energy_balance_error = turnover > 0 ? std::abs(e.total() - e0_total) / turnover : 0.0;
+  r.close_books(sim.energy());
 }
 
 }  // namespace icedem::scene
