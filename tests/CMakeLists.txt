@@ -229,8 +229,10 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
                      -D "BIN=${CMAKE_BINARY_DIR}/bin"
                      -D "WORK=${ICEDEM_TEST_OUTPUT_DIR}/mpi_programs"
                      -P "${CMAKE_CURRENT_SOURCE_DIR}/mpi/programs.cmake")
+    # (heavy: a minute under the sanitizers, where test_contact_run.np2 runs the same library
+    # paths)
     set_tests_properties(mpi.programs.cone_ice_and_benchmark_plate_np1_np2 PROPERTIES
-      LABELS "mpi" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+      LABELS "mpi;heavy" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
   endif()
 elseif(_mpi_tests)
   message(STATUS "icedem: MPI not found, the MPI tests are not built")

@@ -267,11 +267,13 @@ int run(int argc, char** argv) {
 
 #ifdef ICEDEM_EXAMPLE_MPI
   if (icedem::mpi::launched_size() > 0) {
+    // double only under mpirun (each scalar would compile the distributed run once more)
+    if (o.str("scalar") != "double")
+      throw icedem::cli::UsageError("--scalar = " + o.str("scalar") +
+                                    ": not under mpirun yet (double only; docs/distributed.md)");
     icedem::mpi::Session session;
     try {
-      return icedem::cli::with_scalar(o, [&]<class S, class State>() {
-        return run_plate_mpi<S, State>(o, spec, steps, quiet, out);
-      });
+      return run_plate_mpi<double, double>(o, spec, steps, quiet, out);
     } catch (const std::exception& e) {  // one rank's failure must not leave the others waiting
       const bool input = dynamic_cast<const icedem::cli::UsageError*>(&e) ||
                          dynamic_cast<const icedem::InputError*>(&e);

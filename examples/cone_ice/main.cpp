@@ -24,11 +24,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "common/checkpointing.hpp"
 #include "common/ice_options.hpp"
 #ifdef ICEDEM_EXAMPLE_MPI
-#include <icedem/mpi/bonded_run.hpp>
+#include <icedem/mpi/recorded.hpp>
 #endif
 
 using namespace icedem;
@@ -106,32 +107,16 @@ bool run_distributed(const cli::IceScene& sc, std::unique_ptr<Sim>& sim, const S
   mpi::BondedRun<Sim> run(std::move(share.particles), std::move(share.bonds), make, d,
                           needs.width(), needs, 25, comm);
   run.set_rebalance(1.1);  // the sheet drifts through the cuts
-  r.vmax = 0;
-  r.energy_start = run.energy();
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t report = std::max<std::int64_t>(1, plan.steps / 10);
-  for (std::int64_t st = 1; st <= plan.steps; ++st) {
-    run.run(1, plan.dt.dt);
-    const Sim& local = run.local();
-    rec.accumulate(local);
-    if (st % plan.every == 0) {
-      rec.sample(local, static_cast<std::size_t>(run.breaks()));
-      const auto& q = local.particles();  // owned and ghosts: a ghost is no free particle
-      for (index_t i = 0; i < q.size(); ++i)
-        if (q.motion[static_cast<std::size_t>(i)] == Motion::free)
-          r.vmax = std::max(r.vmax, q.v.col(i).norm());
-    }
-    if (!sc.quiet && me == 0 && st % report == 0)
-      std::cerr << "  cone: t = " << local.time() << " s, F_x = " << local.structure(0).force.x()
-                << " N, "
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-                << " s wall, " << np << " ranks\n";
-  }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rec.close();
-  r.close_books(run.energy());
-  double vmax = r.vmax;
-  mpi::check(MPI_Allreduce(&vmax, &r.vmax, 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+  mpi::run_recorded(
+      run, plan.steps, plan.dt.dt, plan.every, rec, r, [&](const Sim& local, std::int64_t st) {
+        if (sc.quiet || me != 0 || st % report != 0) return;
+        std::cerr << "  cone: t = " << local.time() << " s, F_x = " << local.structure(0).force.x()
+                  << " N, "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                  << " s wall, " << np << " ranks\n";
+      });
   if (!sc.quiet && me == 0)
     cli::info() << "cone_ice: " << np << " ranks, " << run.repartitions()
                 << " re-partitions, imbalance " << run.imbalance() << " at the last migration\n";
@@ -177,7 +162,12 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
         cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
                     << sim->bonds().size() << " bonds, " << plan.describe() << "\n";
       cli::start_log();
-      if (!run_distributed(sc, sim, shape, damping, plan, rec, run)) return 0;
+      if constexpr (std::is_same_v<decltype(damping), NoDamping> &&
+                    std::is_same_v<typename decltype(state)::type, double>) {
+        if (!run_distributed(sc, sim, shape, damping, plan, rec, run)) return 0;
+      } else {
+        throw cli::UsageError("--scalar mixed or --damping: not under mpirun yet");
+      }
     }
 #endif
     if (!distributed()) {
@@ -408,6 +398,9 @@ int main(int argc, char** argv) {
         refuse("--checkpoint-every = " + o.str("checkpoint-every"));
       if (!o.str("restart").empty()) refuse("--restart");
       if (seeds > 1) refuse("--seeds = " + o.str("seeds"));
+      // one policy set is compiled distributed: double bond loads, no numerical damping
+      if (sc.mixed_precision) refuse("--scalar = mixed");
+      if (sc.damping > 0) refuse("--damping = " + o.str("damping"));
       mpi::Session session;
       // every rank has prepared <out> (it clears stale temporary files there) before any rank
       // writes into it

@@ -35,6 +35,7 @@
 
 #include "../sim/energy.hpp"
 #include "../sim/options.hpp"
+#include "balance.hpp"
 #include "bonds.hpp"
 #include "carried.hpp"
 #include "exchange.hpp"
@@ -209,6 +210,8 @@ class BondedRun {
   [[nodiscard]] double imbalance() const noexcept { return imbalance_; }
   /// Re-partitions so far (set_rebalance).
   [[nodiscard]] std::int64_t repartitions() const noexcept { return repartitions_; }
+  /// The communicator of the run.
+  [[nodiscard]] MPI_Comm comm() const noexcept { return comm_; }
   /// The decomposition in use.
   [[nodiscard]] const domain::Decomposition& decomposition() const noexcept { return d_; }
   /// The run's crack log on rank 0: every break once, in the order a serial run commits them
@@ -224,33 +227,7 @@ class BondedRun {
   /// sums are taken in another order). Not yet right for structures that move (their work
   /// reads each rank's part of the load at the end of a step). Collective.
   [[nodiscard]] EnergyLedger energy() const {
-    const EnergyLedger e = add_running(sim_->energy(), base_);
-    double v[16] = {e.kinetic_translational,
-                    e.kinetic_rotational,
-                    e.contact_elastic,
-                    e.bond_elastic,
-                    e.potential,
-                    e.structure_kinetic,
-                    e.structure_elastic,
-                    e.work_driven,
-                    e.work_structures,
-                    e.work_body,
-                    e.dissipated_damping,
-                    e.dissipated_viscous,
-                    e.dissipated_friction,
-                    e.released_by_breaks,
-                    e.dissipated_structure,
-                    e.carried_in};
-    double t[16];
-    check(MPI_Allreduce(v, t, 16, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
-    EnergyLedger r;
-    r.kinetic_translational = t[0], r.kinetic_rotational = t[1], r.contact_elastic = t[2];
-    r.bond_elastic = t[3], r.potential = t[4], r.structure_kinetic = t[5];
-    r.structure_elastic = t[6], r.work_driven = t[7], r.work_structures = t[8];
-    r.work_body = t[9], r.dissipated_damping = t[10], r.dissipated_viscous = t[11];
-    r.dissipated_friction = t[12], r.released_by_breaks = t[13], r.dissipated_structure = t[14];
-    r.carried_in = t[15];
-    return r;
+    return detail::sum_ledgers(add_running(sim_->energy(), base_), comm_);
   }
   /// The bonds broken so far in the whole run (the crack log's size). Collective.
   [[nodiscard]] long long breaks() const {
@@ -408,11 +385,12 @@ class BondedRun {
   /// Migration, halo, copies of the bonds held across faces, and the rank's Simulation.
   void assemble(bool first) {
     rebuild_t_ += mpi::migrate(owned_, bonds_, d_, comm_);
-    measure_balance();
+    imbalance_ = mpi::imbalance(owned_.size(), comm_);
     if (rebalance_ > 0 && imbalance_ > rebalance_) {
-      repartition();
+      d_ = rebisect(owned_, rebuild_t_, comm_);
+      ++repartitions_;
       rebuild_t_ += mpi::migrate(owned_, bonds_, d_, comm_);
-      measure_balance();
+      imbalance_ = mpi::imbalance(owned_.size(), comm_);
     }
     rebuild_t_ += halo_.build(owned_, d_, halo_w_, comm_, Sim::contacts_on);
     const auto& gh = halo_.ghosts;
@@ -423,8 +401,8 @@ class BondedRun {
       std::vector<index_t> live, dead;
       for (index_t k = 0; k < bonds_.size(); ++k)
         (bonds_.store.intact[static_cast<std::size_t>(k)] ? live : dead).push_back(k);
-      parked_ = subset(bonds_, dead);
-      bonds_ = subset(bonds_, live);
+      parked_ = detail::subset(bonds_, dead);
+      bonds_ = detail::subset(bonds_, live);
     }
     // copies: a held bond whose higher-id end is a ghost here goes to that ghost's owner
     const int n = size_of(comm_);
@@ -543,29 +521,6 @@ class BondedRun {
       if (i >= 0 && is_owned_[static_cast<std::size_t>(i)]) cracks_.push_back(detail::record(e));
     }
   }
-  void measure_balance() {
-    long long mine = owned_.size(), most = 0, all = 0;
-    check(MPI_Allreduce(&mine, &most, 1, MPI_LONG_LONG, MPI_MAX, comm_), "MPI_Allreduce");
-    check(MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
-    imbalance_ =
-        all > 0 ? static_cast<double>(most) * size_of(comm_) / static_cast<double>(all) : 1.0;
-  }
-  /// A new recursive bisection of every particle's position (gathered on every rank: 24 B a
-  /// particle).
-  void repartition() {
-    std::vector<double> mine(3 * static_cast<std::size_t>(owned_.size()));
-    for (index_t i = 0; i < owned_.size(); ++i) {
-      const auto x = detail::position(owned_, i);
-      for (int c = 0; c < 3; ++c)
-        mine[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(c)] = x[c];
-    }
-    const auto all = all_gather_items(mine, rebuild_t_, comm_);
-    const Mat3X<double> x =
-        Eigen::Map<const Mat3X<double>>(all.data(), 3, static_cast<Eigen::Index>(all.size() / 3));
-    d_ = domain::Decomposition::rcb(x, size_of(comm_));
-    ++repartitions_;
-  }
-
   /// The carried structures' state into sim's structures (the factory's, at their start).
   void put_structures(Sim& sim) const {
     if (structures_.empty()) return;
@@ -587,18 +542,6 @@ class BondedRun {
     if (sim_->structures().empty()) return;
     detail::sum_structure_terms(
         *sim_, all_gather_items(detail::structure_terms(*sim_, is_owned_), refresh_t_, comm_));
-  }
-
-  /// The bonds `keep` of r.
-  static RankBonds<BS> subset(const RankBonds<BS>& r, const std::vector<index_t>& keep) {
-    RankBonds<BS> out;
-    out.store = r.store;
-    field::select(out.store, keep, static_cast<std::size_t>(r.size()));
-    for (const index_t k : keep) {
-      out.ga.push_back(r.ga[static_cast<std::size_t>(k)]);
-      out.gb.push_back(r.gb[static_cast<std::size_t>(k)]);
-    }
-    return out;
   }
 
   /// Sends copies of the held bonds to[r] to rank r and appends those that arrive to `local`

@@ -39,6 +39,18 @@ index_t find_id(const ParticleStore<S>& p, id_t id) {
   return it != p.id.end() && *it == id ? static_cast<index_t>(it - p.id.begin()) : index_t{-1};
 }
 /// Sorts the bonds by (ga, gb); returns the permutation (new k holds old perm[k]).
+/// The bonds `keep` of r.
+template <class BS>
+RankBonds<BS> subset(const RankBonds<BS>& r, const std::vector<index_t>& keep) {
+  RankBonds<BS> out;
+  out.store = r.store;
+  field::select(out.store, keep, static_cast<std::size_t>(r.size()));
+  for (const index_t k : keep) {
+    out.ga.push_back(r.ga[static_cast<std::size_t>(k)]);
+    out.gb.push_back(r.gb[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
 template <class BS>
 std::vector<index_t> sort_bonds(RankBonds<BS>& r) {
   std::vector<index_t> perm(r.ga.size());

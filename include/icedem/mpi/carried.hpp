@@ -11,6 +11,7 @@
 #include "../bond/crack_log.hpp"
 #include "../core/error.hpp"
 #include "../particles/particle_store.hpp"
+#include "../sim/energy.hpp"
 #include "bonds.hpp"
 
 namespace icedem::mpi::detail {
@@ -84,6 +85,36 @@ inline CrackLog crack_log(std::vector<CrackRecord> all) {
   CrackLog log;
   for (const auto& r : all) log.add(event(r));
   return log;
+}
+
+/// Each rank's ledger e, summed over the ranks (the same on every rank). Collective.
+inline EnergyLedger sum_ledgers(const EnergyLedger& e, MPI_Comm comm) {
+  double v[16] = {e.kinetic_translational,
+                  e.kinetic_rotational,
+                  e.contact_elastic,
+                  e.bond_elastic,
+                  e.potential,
+                  e.structure_kinetic,
+                  e.structure_elastic,
+                  e.work_driven,
+                  e.work_structures,
+                  e.work_body,
+                  e.dissipated_damping,
+                  e.dissipated_viscous,
+                  e.dissipated_friction,
+                  e.released_by_breaks,
+                  e.dissipated_structure,
+                  e.carried_in};
+  double t[16];
+  check(MPI_Allreduce(v, t, 16, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
+  EnergyLedger r;
+  r.kinetic_translational = t[0], r.kinetic_rotational = t[1], r.contact_elastic = t[2];
+  r.bond_elastic = t[3], r.potential = t[4], r.structure_kinetic = t[5];
+  r.structure_elastic = t[6], r.work_driven = t[7], r.work_structures = t[8];
+  r.work_body = t[9], r.dissipated_damping = t[10], r.dissipated_viscous = t[11];
+  r.dissipated_friction = t[12], r.released_by_breaks = t[13], r.dissipated_structure = t[14];
+  r.carried_in = t[15];
+  return r;
 }
 
 /// The carried histories into sim's lists (after its rebuild): those whose ends are both there
