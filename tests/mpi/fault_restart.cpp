@@ -17,23 +17,15 @@
 #include <string>
 
 #include "collective_check.hpp"
+#include "plate_scene.hpp"
 
 using namespace icedem;
 using mpi_check::expect, mpi_check::me, mpi_check::nranks;
 
 namespace {
-using Sim = scene::plate::PlateSimulation<LocalDamping>;
-scene::plate::Spec spec() {
-  scene::plate::Spec s;
-  s.nx = 24, s.ny = 16, s.nz = 1;
-  s.indenter_speed = 5;
-  return s;
-}
-Sim make(ParticleStore<double> p) {
-  const auto s = spec();
-  return Sim(std::move(p), scene::plate::contact_law(s), scene::plate::bond_policy(s), CellList{},
-             NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{});
-}
+using Sim = mpi_scenes::PlateSim;
+auto spec = mpi_scenes::plate_spec;
+auto make = mpi_scenes::make_plate;
 }  // namespace
 
 int main(int argc, char** argv) {

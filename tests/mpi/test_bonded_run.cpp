@@ -88,16 +88,17 @@ int main(int argc, char** argv) {
       const auto h = run.state_hash();
       expect(h == h_ref, "re-partitioned run: hash differs from the serial one");
       expect(nranks == 1 || run.repartitions() > 0, "no re-partition happened");
-      expect(run.imbalance() <= 1.02, "imbalance " + std::to_string(run.imbalance()) +
-                                           " after re-partitions at 1.02");
+      expect(run.imbalance() <= 1.02,
+             "imbalance " + std::to_string(run.imbalance()) + " after re-partitions at 1.02");
       mpi::BondedRun<Sim> fixed(mpi_check::round_robin(p), mpi::own_bonds(all, p, d, me), make, d,
                                 needs.width(), needs, 50, comm);
       fixed.run(steps, dt);
       if (me == 0)
-        std::printf("re-partitioned at 1.02: %lld times, imbalance %.4f at the last migration "
-                    "(fixed decomposition: %.4f), hash %s\n",
-                    static_cast<long long>(run.repartitions()), run.imbalance(),
-                    fixed.imbalance(), h == h_ref ? "the serial one" : "DIFFERS");
+        std::printf(
+            "re-partitioned at 1.02: %lld times, imbalance %.4f at the last migration "
+            "(fixed decomposition: %.4f), hash %s\n",
+            static_cast<long long>(run.repartitions()), run.imbalance(), fixed.imbalance(),
+            h == h_ref ? "the serial one" : "DIFFERS");
       bool refused = false;
       try {
         run.set_rebalance(0.5);

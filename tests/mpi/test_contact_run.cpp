@@ -19,6 +19,7 @@
 #include <string>
 
 #include "collective_check.hpp"
+#include "plate_scene.hpp"
 
 using namespace icedem;
 using mpi_check::expect, mpi_check::me, mpi_check::nranks;
@@ -203,20 +204,7 @@ void scene_checks(const char* name, const ParticleStore<double>& p,
 }
 
 // ---------------------------------------------------------------- the plate
-using PlateSim = scene::plate::PlateSimulation<LocalDamping>;
-scene::plate::Spec plate_spec() {
-  scene::plate::Spec s;
-  s.nx = 24, s.ny = 16, s.nz = 1;
-  s.indenter_speed = 5;
-  return s;
-}
-PlateSim make_plate(ParticleStore<double> p) {
-  const auto s = plate_spec();
-  SimulationOptions o;
-  o.track_energy = true;
-  return PlateSim(std::move(p), scene::plate::contact_law(s), scene::plate::bond_policy(s),
-                  CellList{}, NoBodyForce<double>{}, LocalDamping(s.damping), VelocityVerlet{}, o);
-}
+using mpi_scenes::make_plate, mpi_scenes::plate_spec, mpi_scenes::PlateSim;
 
 void plate_checks() {
   const auto spec = plate_spec();

@@ -87,24 +87,10 @@ class BondedRun {
     const int me = rank_of(comm);
     auto share = share_of(p, whole.bonds(), d, me);
     // every rank reads every history; each keeps those of its particles at the assembly
-    const Vec3<double> nowhere = Vec3<double>::Zero();
     std::vector<detail::Carried<S>> carried;
-    for (const auto& c : whole.contact_histories())
-      carried.push_back(detail::carry(p.id[static_cast<std::size_t>(c.i)],
-                                      p.id[static_cast<std::size_t>(c.j)], -1, c.h, nowhere,
-                                      nowhere));
     std::vector<detail::StructureState<S>> states;
-    for (std::size_t k = 0; k < whole.structures().size(); ++k) {
-      const auto& s = whole.structures()[k];
-      states.push_back({s.displacement, s.force, s.moment, s.contacts});
-      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
-        const auto e = static_cast<Eigen::Index>(q);
-        if (s.history.col(e).isZero(0)) continue;
-        const Vec3<S> h = s.history.col(e);
-        carried.push_back(detail::carry(p.id[static_cast<std::size_t>(s.candidates[q])], id_t{-1},
-                                        static_cast<std::int64_t>(k), h, nowhere, nowhere));
-      }
-    }
+    detail::histories_of(
+        whole, [](index_t) { return true; }, carried, states);
     std::unique_ptr<BondedRun> r(new BondedRun(std::move(share.particles), std::move(share.bonds),
                                                std::move(make), std::move(d), halo, needs,
                                                rebuild_every, comm, true, std::move(carried),
@@ -152,7 +138,7 @@ class BondedRun {
     whole->options().bond_sum_order = BondSumOrder::by_bond;
     whole->options().contact_sum_order = ContactSumOrder::by_pair;
     if (whole->options().skin < 0) whole->options().skin = skin_;
-    put_structures(*whole);
+    detail::put_structures(*whole, structures_);
     whole->continue_from(time_, steps_, detail::crack_log(std::move(cracks_all)), sums);
     whole->initialize_with_loads();  // a serial load continues from the carried loads too
     detail::put_histories(*whole, carried, nullptr);
@@ -169,7 +155,7 @@ class BondedRun {
     for (std::int64_t k = 0; k < n; ++k) {
       if (since_ == every_) rebuild();
       sim_->step(dt);
-      collect_cracks();
+      detail::collect_cracks(*sim_, is_owned_, seen_, cracks_);
       reduce_structures();
       ++since_;
       ++steps_;
@@ -361,25 +347,10 @@ class BondedRun {
     bonds_ = std::move(b);  // parked_ stays until the next assembly sets it aside anew
     time_ = sim_->time();
     // the histories, with where their spheres are (their owners at the assembly receive them)
-    carried_.clear();
     everywhere_ = false;
-    auto at = [&](index_t i) { return detail::position(p, i); };
-    auto id = [&](index_t i) { return p.id[static_cast<std::size_t>(i)]; };
-    for (const auto& c : sim_->contact_histories())
-      if (is_owned_[static_cast<std::size_t>(c.i)])
-        carried_.push_back(detail::carry(id(c.i), id(c.j), -1, c.h, at(c.i), at(c.j)));
-    structures_.clear();
-    for (std::size_t k = 0; k < sim_->structures().size(); ++k) {
-      const auto& s = sim_->structures()[k];
-      structures_.push_back({s.displacement, s.force, s.moment, s.contacts});
-      for (std::size_t q = 0; q < s.candidates.size(); ++q) {
-        const index_t i = s.candidates[q];
-        const auto e = static_cast<Eigen::Index>(q);
-        if (!is_owned_[static_cast<std::size_t>(i)] || s.history.col(e).isZero(0)) continue;
-        carried_.push_back(detail::carry(id(i), id_t{-1}, static_cast<std::int64_t>(k),
-                                         Vec3<S>(s.history.col(e)), at(i), at(i)));
-      }
-    }
+    detail::histories_of(
+        *sim_, [&](index_t i) { return is_owned_[static_cast<std::size_t>(i)] != 0; }, carried_,
+        structures_);
   }
 
   /// Migration, halo, copies of the bonds held across faces, and the rank's Simulation.
@@ -484,7 +455,7 @@ class BondedRun {
       check(MPI_Allreduce(&v, &any, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce");
       return any != 0;
     });
-    put_structures(*sim_);
+    detail::put_structures(*sim_, structures_);
     if (first) {
       sim_->initialize();  // the loads of the first configuration, as a serial run's first step
       reduce_structures();
@@ -510,30 +481,6 @@ class BondedRun {
     everywhere_ = false;
     detail::put_histories(*sim_, mine, &is_owned_);
     since_ = 0;
-  }
-
-  /// The new breaks of the rank's Simulation whose bond this rank holds (lower-id end owned).
-  void collect_cracks() {
-    const auto& ev = sim_->cracks().events();
-    for (; seen_ < ev.size(); ++seen_) {
-      const auto& e = ev[seen_];
-      const index_t i = detail::find_id(sim_->particles(), std::min(e.id_a, e.id_b));
-      if (i >= 0 && is_owned_[static_cast<std::size_t>(i)]) cracks_.push_back(detail::record(e));
-    }
-  }
-  /// The carried structures' state into sim's structures (the factory's, at their start).
-  void put_structures(Sim& sim) const {
-    if (structures_.empty()) return;
-    auto& list = sim.structures();
-    if (list.size() != structures_.size())
-      throw InputError("BondedRun: the factory makes " + std::to_string(list.size()) +
-                       " structures, the run has " + std::to_string(structures_.size()));
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      list[k].displacement = structures_[k].displacement;
-      list[k].force = structures_[k].force;
-      list[k].moment = structures_[k].moment;
-      list[k].contacts = structures_[k].contacts;
-    }
   }
 
   /// Each structure's force, moment and contact count: its owned spheres' terms from every

@@ -194,4 +194,61 @@ void sum_structure_terms(Sim& sim, std::vector<LoadTerm<S>> all) {
   }
 }
 
+/// The nonzero tangential histories of sim's contacts whose lower sphere keep(i) takes and of
+/// its structure contacts of spheres keep(i) takes, keyed by id with where the spheres are; and
+/// each structure's motion and last load. Both vectors are replaced.
+template <class Sim, class Keep>
+void histories_of(const Sim& sim, Keep&& keep, std::vector<Carried<typename Sim::scalar>>& carried,
+                  std::vector<StructureState<typename Sim::scalar>>& states) {
+  using S = typename Sim::scalar;
+  const auto& p = sim.particles();
+  auto at = [&](index_t i) { return position(p, i); };
+  auto id = [&](index_t i) { return p.id[static_cast<std::size_t>(i)]; };
+  carried.clear();
+  states.clear();
+  for (const auto& c : sim.contact_histories())
+    if (keep(c.i)) carried.push_back(carry(id(c.i), id(c.j), -1, c.h, at(c.i), at(c.j)));
+  for (std::size_t k = 0; k < sim.structures().size(); ++k) {
+    const auto& s = sim.structures()[k];
+    states.push_back({s.displacement, s.force, s.moment, s.contacts});
+    for (std::size_t q = 0; q < s.candidates.size(); ++q) {
+      const index_t i = s.candidates[q];
+      const auto e = static_cast<Eigen::Index>(q);
+      if (!keep(i) || s.history.col(e).isZero(0)) continue;
+      carried.push_back(carry(id(i), id_t{-1}, static_cast<std::int64_t>(k),
+                              Vec3<S>(s.history.col(e)), at(i), at(i)));
+    }
+  }
+}
+
+/// The carried structures' state into sim's structures (the factory's, at their start); none
+/// carried: left as they are.
+template <class Sim>
+void put_structures(Sim& sim, const std::vector<StructureState<typename Sim::scalar>>& states) {
+  if (states.empty()) return;
+  auto& list = sim.structures();
+  if (list.size() != states.size())
+    throw InputError("BondedRun: the factory makes " + std::to_string(list.size()) +
+                     " structures, the run has " + std::to_string(states.size()));
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    list[k].displacement = states[k].displacement;
+    list[k].force = states[k].force;
+    list[k].moment = states[k].moment;
+    list[k].contacts = states[k].contacts;
+  }
+}
+
+/// The events of sim's crack log from `seen` on whose bond the rank holds (its lower-id end
+/// owned), appended to out; seen moves to the log's end.
+template <class Sim>
+void collect_cracks(const Sim& sim, const std::vector<std::uint8_t>& owned, std::size_t& seen,
+                    std::vector<CrackRecord>& out) {
+  const auto& ev = sim.cracks().events();
+  for (; seen < ev.size(); ++seen) {
+    const auto& e = ev[seen];
+    const index_t i = find_id(sim.particles(), std::min(e.id_a, e.id_b));
+    if (i >= 0 && owned[static_cast<std::size_t>(i)]) out.push_back(record(e));
+  }
+}
+
 }  // namespace icedem::mpi::detail
