@@ -33,6 +33,8 @@ option(ICEDEM_USE_OPENMP "Use OpenMP (if found) for parallel loops" ON)
 option(ICEDEM_USE_MPI "Provide icedem::mpi, the MPI layer (if MPI is found)" ON)
 option(ICEDEM_BUILD_TESTS "Build the icedem test suite" ${ICEDEM_IS_TOP_LEVEL})
 option(ICEDEM_BUILD_EXAMPLES "Build the icedem example programs" ${ICEDEM_IS_TOP_LEVEL})
+option(ICEDEM_EXAMPLES_MPI "Build the example programs' distributed path (where icedem::mpi is)"
+       ON)
 option(ICEDEM_BUILD_BENCH "Build the icedem micro-benchmarks (needs google benchmark)"
        ${_icedem_bench_default})
 option(ICEDEM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in icedem's own targets" OFF)

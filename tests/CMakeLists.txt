@@ -222,16 +222,17 @@ if(TARGET icedem::mpi AND MPIEXEC_EXECUTABLE AND _mpi_tests)
         ENVIRONMENT "${_env}")
     endforeach()
   endforeach()
-  # the programs under mpirun: cone_ice and benchmark_plate on 1 and 2 ranks, the same bits
-  if(ICEDEM_BUILD_EXAMPLES)
-    add_test(NAME mpi.programs.cone_ice_and_benchmark_plate_np1_np2
+  # the programs under mpirun: cone_ice, multi_leg and benchmark_plate, the same bits on 1 and
+  # 2 ranks
+  if(ICEDEM_BUILD_EXAMPLES AND ICEDEM_EXAMPLES_MPI)
+    add_test(NAME mpi.programs.cone_ice_multi_leg_benchmark_plate_np1_np2
              COMMAND "${CMAKE_COMMAND}" -D "MPIEXEC=${MPIEXEC_EXECUTABLE}"
                      -D "BIN=${CMAKE_BINARY_DIR}/bin"
                      -D "WORK=${ICEDEM_TEST_OUTPUT_DIR}/mpi_programs"
                      -P "${CMAKE_CURRENT_SOURCE_DIR}/mpi/programs.cmake")
     # (heavy: a minute under the sanitizers, where test_contact_run.np2 runs the same library
     # paths)
-    set_tests_properties(mpi.programs.cone_ice_and_benchmark_plate_np1_np2 PROPERTIES
+    set_tests_properties(mpi.programs.cone_ice_multi_leg_benchmark_plate_np1_np2 PROPERTIES
       LABELS "mpi;heavy" TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
   endif()
 elseif(_mpi_tests)

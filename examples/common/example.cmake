@@ -15,8 +15,9 @@ function(icedem_example name)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
   add_executable(${name} ${_srcs})
   target_link_libraries(${name} PRIVATE icedem::icedem)
-  # MPI: the program also runs distributed under mpirun, where icedem::mpi exists
-  if(_ex_MPI AND TARGET icedem::mpi)
+  # MPI: the program also runs distributed under mpirun, where icedem::mpi exists (and the tree
+  # does not leave it out: ICEDEM_EXAMPLES_MPI=OFF, as the sanitizer build does)
+  if(_ex_MPI AND TARGET icedem::mpi AND (NOT DEFINED ICEDEM_EXAMPLES_MPI OR ICEDEM_EXAMPLES_MPI))
     target_link_libraries(${name} PRIVATE icedem::mpi)
     target_compile_definitions(${name} PRIVATE ICEDEM_EXAMPLE_MPI=1)
   endif()

@@ -422,7 +422,10 @@ inline void restore_response(const std::string& payload, load::ResponseRecorder&
 /// The recorder's and the run's records from a restored checkpoint's payload.
 inline void restore_records(const std::string& payload, load::LoadRecorder& rec,
                             scene::RunResult& run) {
-  const Payload p = Payload::parse(payload);
+  // a distributed run's checkpoint (mpi::BondedRun::save_checkpoint) puts its step count first
+  const std::string key = "BondedRun steps ";
+  const std::size_t eol = payload.rfind(key, 0) == 0 ? payload.find('\n') : std::string::npos;
+  const Payload p = Payload::parse(eol == std::string::npos ? payload : payload.substr(eol + 1));
   try {
     rec.restore(p.get("recorder"));
     run.restore(p.get("run"));

@@ -12,8 +12,9 @@
 // Under mpirun -np N (built where icedem::mpi exists) the same command runs the scene
 // distributed (mpi/bonded_run.hpp, docs/distributed.md): every rank builds the sheet, keeps its
 // share of a recursive bisection, and the run is bitwise the same on any N (the state hash and
-// loads.csv say so); rank 0 writes the records, the summary and the plot. Not yet there:
-// --inflow, a compliant cone, --vtk-every, checkpoints and --seeds > 1 (refused by name).
+// loads.csv say so); rank 0 writes the records, the frames (of the run gathered), the
+// checkpoints (they restart on any rank count, or serially), the summary and the plot. Not yet
+// there: --inflow, a compliant cone, --scalar mixed, --damping (refused by name).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -28,8 +29,9 @@
 
 #include "common/checkpointing.hpp"
 #include "common/ice_options.hpp"
+#include "common/ranks.hpp"
 #ifdef ICEDEM_EXAMPLE_MPI
-#include <icedem/mpi/recorded.hpp>
+#include "common/distributed.hpp"
 #endif
 
 using namespace icedem;
@@ -50,82 +52,8 @@ double tensile_share(std::size_t t, std::size_t s) {
   return t + s > 0 ? static_cast<double>(t) / static_cast<double>(t + s) : std::nan("");
 }
 
-/// Whether a launcher (mpirun) started this process: the run is then distributed.
-bool distributed() {
-#ifdef ICEDEM_EXAMPLE_MPI
-  return mpi::launched_size() > 0;
-#else
-  return false;
-#endif
-}
-
-/// This process's rank in a distributed run (0 otherwise).
-int world_rank() {
-#ifdef ICEDEM_EXAMPLE_MPI
-  int up = 0;
-  MPI_Initialized(&up);
-  if (up) return mpi::rank_of(MPI_COMM_WORLD);
-#endif
-  return 0;
-}
-
-#ifdef ICEDEM_EXAMPLE_MPI
-/// The time loop of scene::run_recorded on every rank of MPI_COMM_WORLD: the sheet sim (built
-/// whole on every rank, its bonds' strength scatter drawn) is shared out by recursive bisection
-/// and stepped as a BondedRun; the cone's load (summed over the ranks in id order) is recorded
-/// on every rank alike, rank 0 writing it. Afterwards rank 0's sim is the whole run gathered
-/// (its particles, bonds, crack log and ledger: what the report reads) and true is returned;
-/// the other ranks get false (nothing more to do).
-template <class Sim, class Shape, class Damping>
-bool run_distributed(const cli::IceScene& sc, std::unique_ptr<Sim>& sim, const Shape& shape,
-                     Damping damping, const cli::StepPlan& plan, load::LoadRecorder& rec,
-                     scene::RunResult& r) {
-  const MPI_Comm comm = MPI_COMM_WORLD;
-  const int me = mpi::rank_of(comm), np = mpi::size_of(comm);
-  sim->initialize();  // the strength scatter: bond fields, they travel with the bonds
-  auto make = [&sc, shape, damping](ParticleStore<double> p) {
-    Sim s(std::move(p), LinearContact<double>(sc.ice_ice),
-          typename Sim::bond_type(sc.bp, MohrCoulomb<double>(sc.mc)), CellList{}, sc.water(),
-          damping, VelocityVerlet{}, sc.so);
-    s.add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
-    return s;
-  };
-  const auto& p = sim->particles();
-  const auto& b = sim->bonds();
-  double longest = 0;
-  for (index_t k = 0; k < b.size(); ++k)
-    longest = std::max(longest, (p.x.col(b.b[static_cast<std::size_t>(k)]) -
-                                 p.x.col(b.a[static_cast<std::size_t>(k)]))
-                                    .norm());
-  const double rmax = p.radius.maxCoeff();
-  // the halo: the longest bond (5 % of stretch beyond its length now) or the contact range, and
-  // 0.4 r_max of motion (both spheres) between migrations every 25 steps: pieces up to 16 m/s
-  // at dt = 2.5e-5 s; a faster run is refused by name
-  const domain::HaloNeeds needs{1.05 * longest, 2 * rmax, 0.4 * rmax};
-  const auto d = domain::Decomposition::rcb(p.x, np);
-  auto share = mpi::share_of(p, b, d, me);
-  mpi::BondedRun<Sim> run(std::move(share.particles), std::move(share.bonds), make, d,
-                          needs.width(), needs, 25, comm);
-  run.set_rebalance(1.1);  // the sheet drifts through the cuts
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::int64_t report = std::max<std::int64_t>(1, plan.steps / 10);
-  mpi::run_recorded(
-      run, plan.steps, plan.dt.dt, plan.every, rec, r, [&](const Sim& local, std::int64_t st) {
-        if (sc.quiet || me != 0 || st % report != 0) return;
-        std::cerr << "  cone: t = " << local.time() << " s, F_x = " << local.structure(0).force.x()
-                  << " N, "
-                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-                  << " s wall, " << np << " ranks\n";
-      });
-  if (!sc.quiet && me == 0)
-    cli::info() << "cone_ice: " << np << " ranks, " << run.repartitions()
-                << " re-partitions, imbalance " << run.imbalance() << " at the last migration\n";
-  auto whole = run.gather_whole();
-  if (me != 0) return false;
-  sim = std::move(whole);
-  return true;
-}
-#endif
+using cli::distributed;
+using cli::world_rank;
 
 /// One run of the scene: the simulation, its records, plot and summary in sc.out.
 int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, SeedResult& res) {
@@ -161,10 +89,21 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
       if (!sc.quiet)
         cli::info() << sc.note << "cone_ice: " << sim->particles().size() << " particles, "
                     << sim->bonds().size() << " bonds, " << plan.describe() << "\n";
-      cli::start_log();
       if constexpr (std::is_same_v<decltype(damping), NoDamping> &&
                     std::is_same_v<typename decltype(state)::type, double>) {
-        if (!run_distributed(sc, sim, shape, damping, plan, rec, run)) return 0;
+        sim->initialize();  // the strength scatter: bond fields, they travel with the bonds
+        auto make = [&sc, shape, damping,
+                     config = cli::ice_configuration(o, Ls, W)](ParticleStore<double> p) {
+          auto s = scene::ice_sim(sc, std::move(p), damping);
+          s.add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+          s.options().configuration = config;  // a restart with other options is refused
+          return s;
+        };
+        if (writes && sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
+        cli::start_log();
+        if (!cli::run_distributed(o, sc, sim, make, plan, rec, run, start,
+                                  {"cone", cone, true, true}))
+          return 0;
       } else {
         throw cli::UsageError("--scalar mixed or --damping: not under mpirun yet");
       }
@@ -351,6 +290,80 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
   });
 }
 
+/// The run, or the ensemble of --seeds runs (each in <out>/seed_<k>/) and its summary.
+int run_all(cli::Options& o, const cli::IceScene& sc, double Ls, double W, std::size_t seeds) {
+  if (seeds == 1) {
+    SeedResult r;
+    return run_seed(o, sc, Ls, W, r);
+  }
+  // an ensemble: the seeds must make different runs, and each run is one process's part
+  if (sc.bp.scatter.kind == StrengthScatter::Kind::none && sc.sheet.radius_scatter == 0 &&
+      sc.sheet.jitter == 0)
+    throw cli::UsageError("--seeds = " + o.str("seeds") +
+                          ": every seed would run the same scene; give --strength-cov, "
+                          "--radius-scatter or --jitter");
+  if (!o.str("restart").empty() || o.integer("checkpoint-every", 0, 1LL << 40) > 0)
+    throw cli::UsageError("--seeds = " + o.str("seeds") +
+                          ": checkpoints hold one run; run each seed as its own process "
+                          "(--seed k) to checkpoint it");
+  std::vector<SeedResult> all;
+  for (std::size_t k = 0; k < seeds; ++k) {
+    cli::IceScene sk = sc;
+    sk.sheet.seed = sc.sheet.seed + k;
+    if (sk.bp.scatter.kind != StrengthScatter::Kind::none) sk.bp.scatter.seed = sk.sheet.seed + 17;
+    sk.out = sc.out / ("seed_" + std::to_string(sk.sheet.seed));
+    if (world_rank() == 0) fs::create_directories(sk.out);  // (only rank 0 writes)
+    if (!sc.quiet)
+      cli::info() << "cone_ice: seed " << sk.sheet.seed << " (" << k + 1 << " of " << seeds
+                  << ")\n";
+    SeedResult r;
+    if (const int rc = run_seed(o, sk, Ls, W, r); rc != 0) return rc;
+    all.push_back(std::move(r));
+  }
+  if (world_rank() != 0) return 0;  // distributed: the other ranks have no records
+  // the loads over the ensemble: means over seeds, the mean peak over every event of every
+  // seed (the events are independent failures), each with its 95 % interval
+  std::vector<double> means, maxima, peaks, per_seed_peak;
+  for (const auto& r : all) {
+    means.push_back(r.mean_fx);
+    maxima.push_back(r.max_fx);
+    per_seed_peak.push_back(r.mean_peak);
+    peaks.insert(peaks.end(), r.peaks.begin(), r.peaks.end());
+  }
+  const auto ci_mean = load::mean_ci95(means), ci_max = load::mean_ci95(maxima),
+             ci_peak = load::mean_ci95(peaks);
+  cli::Json j;
+  j.set("seeds", seeds);
+  j.set("first_seed", static_cast<long long>(sc.sheet.seed));
+  j.set("mean_force_x_n", ci_mean.mean);
+  j.set_or_na("mean_force_x_ci95_n", ci_mean.half_width);
+  j.set("peak_force_x_n", ci_max.mean);
+  j.set_or_na("peak_force_x_ci95_n", ci_max.half_width);
+  j.set("mean_peak_force_x_n", ci_peak.mean);
+  j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
+  j.set("peak_events", peaks.size());
+  std::size_t et = 0, es = 0;
+  for (const auto& r : all) et += r.event_tensile, es += r.event_shear;
+  j.set("event_breaks_tensile", et);
+  j.set("event_breaks_shear", es);
+  j.set_or_na("event_tensile_fraction", tensile_share(et, es));
+  std::string per;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    per += (k ? "," : "") + cli::Json::num(all[k].mean_fx) + ":" +
+           cli::Json::num(all[k].mean_peak) + ":" + std::to_string(all[k].peaks.size());
+  j.set("per_seed_mean_meanpeak_events", per);
+  if (!sc.no_iso) {
+    j.set("iso_croasdale_n", sc.iso.croasdale.H);
+    j.set("iso_ralston_n", sc.iso.ralston.H);
+  }
+  if (!sc.quiet)
+    std::cerr << "cone_ice: " << seeds << " seeds: mean peak F_x " << ci_peak.mean / 1e3 << " +- "
+              << ci_peak.half_width / 1e3 << " kN over " << peaks.size() << " events, mean "
+              << ci_mean.mean / 1e3 << " +- " << ci_mean.half_width / 1e3 << " kN (95 %)\n";
+  cli::finish(j, sc.out);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -393,100 +406,16 @@ int main(int argc, char** argv) {
       };
       if (sc.inflow) refuse("--inflow");
       if (sc.compliant()) refuse("--structure-frequency (a compliant cone)");
-      if (sc.vtk_every > 0) refuse("--vtk-every = " + o.str("vtk-every"));
-      if (o.integer("checkpoint-every", 0, 1LL << 40) > 0)
-        refuse("--checkpoint-every = " + o.str("checkpoint-every"));
-      if (!o.str("restart").empty()) refuse("--restart");
-      if (seeds > 1) refuse("--seeds = " + o.str("seeds"));
       // one policy set is compiled distributed: double bond loads, no numerical damping
       if (sc.mixed_precision) refuse("--scalar = mixed");
       if (sc.damping > 0) refuse("--damping = " + o.str("damping"));
-      mpi::Session session;
-      // every rank has prepared <out> (it clears stale temporary files there) before any rank
-      // writes into it
-      mpi::check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
       cli::IceScene mine = sc;
-      if (world_rank() != 0) mine.quiet = true, mine.no_plot = true;
-      try {
-        SeedResult r;
-        return run_seed(o, mine, Ls, W, r);
-      } catch (const std::exception& e) {  // one rank's failure must not leave others waiting
-        const bool input =
-            dynamic_cast<const cli::UsageError*>(&e) || dynamic_cast<const icedem::InputError*>(&e);
-        std::cerr << "cone_ice: rank " << world_rank() << ": " << e.what() << "\n";
-        MPI_Abort(MPI_COMM_WORLD, input ? 2 : 1);
-      }
+      return cli::run_ranks("cone_ice", [&] {
+        if (world_rank() != 0) mine.quiet = true, mine.no_plot = true;
+        return run_all(o, mine, Ls, W, seeds);
+      });
     }
 #endif
-    if (seeds == 1) {
-      SeedResult r;
-      return run_seed(o, sc, Ls, W, r);
-    }
-    // an ensemble: the seeds must make different runs, and each run is one process's part
-    if (sc.bp.scatter.kind == StrengthScatter::Kind::none && sc.sheet.radius_scatter == 0 &&
-        sc.sheet.jitter == 0)
-      throw cli::UsageError("--seeds = " + o.str("seeds") +
-                            ": every seed would run the same scene; give --strength-cov, "
-                            "--radius-scatter or --jitter");
-    if (!o.str("restart").empty() || o.integer("checkpoint-every", 0, 1LL << 40) > 0)
-      throw cli::UsageError("--seeds = " + o.str("seeds") +
-                            ": checkpoints hold one run; run each seed as its own process "
-                            "(--seed k) to checkpoint it");
-    std::vector<SeedResult> all;
-    for (std::size_t k = 0; k < seeds; ++k) {
-      cli::IceScene sk = sc;
-      sk.sheet.seed = sc.sheet.seed + k;
-      if (sk.bp.scatter.kind != StrengthScatter::Kind::none)
-        sk.bp.scatter.seed = sk.sheet.seed + 17;
-      sk.out = sc.out / ("seed_" + std::to_string(sk.sheet.seed));
-      fs::create_directories(sk.out);
-      if (!sc.quiet)
-        cli::info() << "cone_ice: seed " << sk.sheet.seed << " (" << k + 1 << " of " << seeds
-                    << ")\n";
-      SeedResult r;
-      if (const int rc = run_seed(o, sk, Ls, W, r); rc != 0) return rc;
-      all.push_back(std::move(r));
-    }
-    // the loads over the ensemble: means over seeds, the mean peak over every event of every
-    // seed (the events are independent failures), each with its 95 % interval
-    std::vector<double> means, maxima, peaks, per_seed_peak;
-    for (const auto& r : all) {
-      means.push_back(r.mean_fx);
-      maxima.push_back(r.max_fx);
-      per_seed_peak.push_back(r.mean_peak);
-      peaks.insert(peaks.end(), r.peaks.begin(), r.peaks.end());
-    }
-    const auto ci_mean = load::mean_ci95(means), ci_max = load::mean_ci95(maxima),
-               ci_peak = load::mean_ci95(peaks);
-    cli::Json j;
-    j.set("seeds", seeds);
-    j.set("first_seed", static_cast<long long>(sc.sheet.seed));
-    j.set("mean_force_x_n", ci_mean.mean);
-    j.set_or_na("mean_force_x_ci95_n", ci_mean.half_width);
-    j.set("peak_force_x_n", ci_max.mean);
-    j.set_or_na("peak_force_x_ci95_n", ci_max.half_width);
-    j.set("mean_peak_force_x_n", ci_peak.mean);
-    j.set_or_na("mean_peak_force_x_ci95_n", ci_peak.half_width);
-    j.set("peak_events", peaks.size());
-    std::size_t et = 0, es = 0;
-    for (const auto& r : all) et += r.event_tensile, es += r.event_shear;
-    j.set("event_breaks_tensile", et);
-    j.set("event_breaks_shear", es);
-    j.set_or_na("event_tensile_fraction", tensile_share(et, es));
-    std::string per;
-    for (std::size_t k = 0; k < all.size(); ++k)
-      per += (k ? "," : "") + cli::Json::num(all[k].mean_fx) + ":" +
-             cli::Json::num(all[k].mean_peak) + ":" + std::to_string(all[k].peaks.size());
-    j.set("per_seed_mean_meanpeak_events", per);
-    if (!sc.no_iso) {
-      j.set("iso_croasdale_n", sc.iso.croasdale.H);
-      j.set("iso_ralston_n", sc.iso.ralston.H);
-    }
-    if (!sc.quiet)
-      std::cerr << "cone_ice: " << seeds << " seeds: mean peak F_x " << ci_peak.mean / 1e3 << " +- "
-                << ci_peak.half_width / 1e3 << " kN over " << peaks.size() << " events, mean "
-                << ci_mean.mean / 1e3 << " +- " << ci_mean.half_width / 1e3 << " kN (95 %)\n";
-    cli::finish(j, sc.out);
-    return 0;
+    return run_all(o, sc, Ls, W, seeds);
   });
 }

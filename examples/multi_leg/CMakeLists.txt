@@ -3,4 +3,4 @@
 cmake_minimum_required(VERSION 3.20)
 project(icedem_example_multi_leg LANGUAGES CXX)
 include("${CMAKE_CURRENT_SOURCE_DIR}/../common/example.cmake")
-icedem_example(multi_leg)
+icedem_example(multi_leg MPI)

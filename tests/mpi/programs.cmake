@@ -1,11 +1,13 @@
-# The programs under mpirun (issue 18): cone_ice on the regression tests' tiny scene and
-# benchmark_plate on a small plate, each on 1 and on 2 ranks (1 thread each): the same state
-# hash, and cone_ice's loads.csv byte for byte. A plain command (no launcher) is the serial
-# program, whose sums go in another order: its hash is not compared.
+# The programs under mpirun (issue 18), 1 thread a rank: cone_ice on the regression tests' tiny
+# scene on 1 rank, on 2 with checkpoints and frames, and restarted on 1 from the 2 ranks'
+# checkpoint; multi_leg's tiny jacket (and its isolated cone) on 1 and 2 ranks; benchmark_plate
+# on a small plate on 1 and 2 ranks: the same state hash, the load CSVs byte for byte. A plain
+# command (no launcher) is the serial program, whose sums go in another order: its hash is not
+# compared.
 #   cmake -D MPIEXEC=... -D BIN=<dir of the examples> -D WORK=<dir> -P programs.cmake
-set(tiny --waterline-diameter 0.6 --neck-diameter 0.2 --cone-depth 0.3 --leg-height 0.5
-         --ice-thickness 0.1 --particle-diameter 0.1 --gap 0.02 --duration 0.4 --threads 1
-         --quiet --no-plot)
+set(scene --waterline-diameter 0.6 --neck-diameter 0.2 --cone-depth 0.3 --leg-height 0.5
+          --ice-thickness 0.1 --particle-diameter 0.1 --gap 0.02 --threads 1 --quiet --no-plot)
+set(tiny ${scene} --duration 0.4)
 function(hash_of file out)
   file(READ "${file}" json)
   string(REGEX MATCH "\"state_hash\": \"([0-9a-f]+)\"" _ "${json}")
@@ -32,20 +34,52 @@ function(same_hash name d1 d2 out)
   set(${out} "${h1}" PARENT_SCOPE)
 endfunction()
 
+function(same_file name f1 f2)
+  file(SHA256 "${f1}" s1)
+  file(SHA256 "${f2}" s2)
+  if(NOT s1 STREQUAL s2)
+    message(FATAL_ERROR "programs: ${name}: ${f1} and ${f2} differ")
+  endif()
+endfunction()
+
+# cone_ice: 16086 steps; a checkpoint at step 9000 (a multiple of the 25-step migrations: the
+# same neighbour-list builds as a run without), frames every 4000 steps
 run_ranks(1 "${BIN}/cone_ice" "${WORK}/cone_np1" ${tiny})
-run_ranks(2 "${BIN}/cone_ice" "${WORK}/cone_np2" ${tiny})
+run_ranks(2 "${BIN}/cone_ice" "${WORK}/cone_np2" ${tiny} --checkpoint-every 9000 --vtk-every 4000)
 same_hash(cone_ice "${WORK}/cone_np1" "${WORK}/cone_np2" h)
-file(SHA256 "${WORK}/cone_np1/loads.csv" l1)
-file(SHA256 "${WORK}/cone_np2/loads.csv" l2)
-if(NOT l1 STREQUAL l2)
-  message(FATAL_ERROR "programs: cone_ice's loads.csv differs between 1 and 2 ranks")
-endif()
+same_file(cone_ice "${WORK}/cone_np1/loads.csv" "${WORK}/cone_np2/loads.csv")
 file(STRINGS "${WORK}/cone_np1/loads.csv" rows)
 list(LENGTH rows n)
 if(n LESS 100)
   message(FATAL_ERROR "programs: cone_ice's loads.csv has ${n} lines")
 endif()
-message(STATUS "cone_ice: state hash ${h} and loads.csv (${n} lines) the same on 1 and 2 ranks")
+file(GLOB frames "${WORK}/cone_np2/vtk/particles_*.vtp")
+list(LENGTH frames nf)
+if(NOT nf EQUAL 4 OR NOT EXISTS "${WORK}/cone_np2/particles.pvd")
+  message(FATAL_ERROR "programs: cone_ice on 2 ranks wrote ${nf} particle frames, not 4")
+endif()
+file(COPY_FILE "${WORK}/cone_np2/checkpoint.ickp" "${WORK}/cone_9000.ickp")
+run_ranks(1 "${BIN}/cone_ice" "${WORK}/cone_restart_np1" ${tiny} --checkpoint-every 9000
+          --restart "${WORK}/cone_9000.ickp")
+same_hash(cone_ice "${WORK}/cone_np1" "${WORK}/cone_restart_np1" hr)
+same_file(cone_ice "${WORK}/cone_np1/loads.csv" "${WORK}/cone_restart_np1/loads.csv")
+file(READ "${WORK}/cone_restart_np1/summary.json" json)
+if(NOT json MATCHES "\"restart_step\": 9000")
+  message(FATAL_ERROR "programs: cone_ice's restart did not start at step 9000")
+endif()
+message(STATUS "cone_ice: state hash ${h} and loads.csv (${n} lines) the same on 1 rank, on 2 "
+               "(checkpoints, ${nf} frames) and restarted on 1 from the 2 ranks' step 9000")
+
+# multi_leg: two legs 0.9 m apart, then the isolated cone
+set(jacket ${scene} --spacing 0.9 --duration 0.3)
+run_ranks(1 "${BIN}/multi_leg" "${WORK}/jacket_np1" ${jacket})
+run_ranks(2 "${BIN}/multi_leg" "${WORK}/jacket_np2" ${jacket})
+same_hash(multi_leg "${WORK}/jacket_np1" "${WORK}/jacket_np2" j)
+foreach(csv IN ITEMS loads_leg1.csv loads_leg2.csv loads_isolated.csv)
+  same_file(multi_leg "${WORK}/jacket_np1/${csv}" "${WORK}/jacket_np2/${csv}")
+endforeach()
+message(STATUS "multi_leg: state hash ${j} and the legs' and the isolated cone's CSVs the same "
+               "on 1 and 2 ranks")
 
 set(plate --nx 24 --ny 16 --steps 1500 --threads 1 --quiet)
 run_ranks(1 "${BIN}/benchmark_plate" "${WORK}/plate_np1" ${plate})

@@ -39,9 +39,12 @@ class CsvWriter {
   }
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
+  /// Closes the writer, unless it never got a row: a writer abandoned before its first row (an
+  /// exception in the set-up, e.g. a refused restart) leaves the file the user has in place
+  /// instead of replacing it with a bare header. close() writes an empty table.
   ~CsvWriter() {
     try {
-      close();
+      if (rows_ > 0) close();
     } catch (...) {
     }
   }

@@ -18,17 +18,19 @@
 // of its spheres' terms in id order, gathered from every rank after every step.
 //
 // What it covers: bonds, sphere-sphere contacts, rigid structures, body forces and damping that
-// act per particle (or read the particle's own bonds), velocity Verlet. Not yet: compliant
-// mounts (refused), particles added or removed during the run (inflow), the energy ledger and
-// the crack log across ranks (each rank's Simulation keeps its own).
+// act per particle (or read the particle's own bonds), velocity Verlet; the crack log and the
+// energy ledger of the whole run. Not yet: compliant mounts (refused), particles added or
+// removed during the run (inflow).
 //
 // Needs MPI (link icedem::mpi). Collective: every rank constructs it and calls run() and
 // state_hash() alike.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,32 +71,36 @@ class BondedRun {
                   rebuild_every, comm, loads_carried, {}, {}, 0.0, 0) {}
 
   /// Restarts a run from save_checkpoint's file on this communicator's ranks, however many
-  /// wrote it: every rank reads the file, keeps what decomposition d gives it, and the run
-  /// continues bit for bit. Collective.
+  /// wrote it: every rank reads the file, keeps what decomposition d gives it (none: recursive
+  /// bisection of the checkpoint's positions over the communicator's ranks), and the run
+  /// continues bit for bit; restored_payload() is what save_checkpoint was given. Collective.
   static std::unique_ptr<BondedRun> from_checkpoint(const std::filesystem::path& path, Make make,
-                                                    domain::Decomposition d, double halo,
-                                                    const domain::HaloNeeds& needs,
+                                                    std::optional<domain::Decomposition> d,
+                                                    double halo, const domain::HaloNeeds& needs,
                                                     std::int64_t rebuild_every, MPI_Comm comm) {
     Sim whole = make(ParticleStore<S>{});
     whole.load_checkpoint(path);
     const std::string& pay = whole.restored_payload();
     const std::string key = "BondedRun steps ";
-    if (pay.rfind(key, 0) != 0)
-      throw FormatError(path.string() + ": not a BondedRun checkpoint (its payload is '" + pay +
-                        "')");
-    (void)std::stoll(pay.substr(key.size()));  // the count; the clock is the checkpoint's
+    const std::size_t eol = pay.find('\n');
+    if (pay.rfind(key, 0) != 0 || eol == std::string::npos)
+      throw FormatError(path.string() + ": not a BondedRun checkpoint (its payload begins '" +
+                        pay.substr(0, std::min<std::size_t>(pay.size(), 40)) + "')");
+    (void)std::stoll(pay.substr(key.size(), eol - key.size()));  // the clock is the checkpoint's
     const auto& p = whole.particles();
     const int me = rank_of(comm);
-    auto share = share_of(p, whole.bonds(), d, me);
+    if (!d) d = domain::Decomposition::rcb(p.x.template cast<double>(), size_of(comm));
+    auto share = share_of(p, whole.bonds(), *d, me);
     // every rank reads every history; each keeps those of its particles at the assembly
     std::vector<detail::Carried<S>> carried;
     std::vector<detail::StructureState<S>> states;
     detail::histories_of(
         whole, [](index_t) { return true; }, carried, states);
     std::unique_ptr<BondedRun> r(new BondedRun(std::move(share.particles), std::move(share.bonds),
-                                               std::move(make), std::move(d), halo, needs,
+                                               std::move(make), std::move(*d), halo, needs,
                                                rebuild_every, comm, true, std::move(carried),
                                                std::move(states), whole.time(), whole.steps()));
+    r->restored_ = pay.substr(eol + 1);
     if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
       for (const auto& e : whole.cracks().events()) r->cracks_.push_back(detail::record(e));
       r->base_ = running(whole.energy());
@@ -105,13 +111,16 @@ class BondedRun {
   /// Writes the whole run's state as an ordinary Simulation checkpoint (docs/checkpoint.md):
   /// gathered on rank 0, particles by id, bonds by id pair, the run's step count in its
   /// payload; from_checkpoint restarts it on any rank count, and a serial Simulation of the
-  /// same scene can load it. The file is written atomically and complete when this returns on
-  /// any rank. Collective.
-  void save_checkpoint(const std::filesystem::path& path) {
+  /// same scene can load it. payload (rank 0's counts): the caller's own bytes, given back by
+  /// the restart's restored_payload(). The file is written atomically and complete when this
+  /// returns on any rank. Collective.
+  void save_checkpoint(const std::filesystem::path& path, const std::string& payload = {}) {
     auto whole = gather_whole();
     if (whole) {
       const std::int64_t n = steps_;
-      whole->options().checkpoint_payload = [n] { return "BondedRun steps " + std::to_string(n); };
+      whole->options().checkpoint_payload = [n, &payload] {
+        return "BondedRun steps " + std::to_string(n) + "\n" + payload;
+      };
       whole->save_checkpoint(path);
     }
     check(MPI_Barrier(comm_), "MPI_Barrier");
@@ -196,6 +205,9 @@ class BondedRun {
   [[nodiscard]] double imbalance() const noexcept { return imbalance_; }
   /// Re-partitions so far (set_rebalance).
   [[nodiscard]] std::int64_t repartitions() const noexcept { return repartitions_; }
+  /// What the checkpoint this run was restarted from carried for its caller (save_checkpoint's
+  /// payload; empty for a run not restarted).
+  [[nodiscard]] const std::string& restored_payload() const noexcept { return restored_; }
   /// The communicator of the run.
   [[nodiscard]] MPI_Comm comm() const noexcept { return comm_; }
   /// The decomposition in use.
@@ -269,7 +281,8 @@ class BondedRun {
   double time_ = 0;                                    ///< the run's clock at the last harvest
   std::vector<detail::CrackRecord> cracks_;  ///< the breaks of the bonds held here (when held)
   std::size_t seen_ = 0;                     ///< events of the rank's Simulation collected
-  EnergyLedger base_;  ///< the running sums of this rank's earlier Simulations
+  EnergyLedger base_;     ///< the running sums of this rank's earlier Simulations
+  std::string restored_;  ///< the caller's payload of the checkpoint restarted from
   Traffic rebuild_t_, refresh_t_;
 
   BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,

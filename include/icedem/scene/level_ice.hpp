@@ -154,15 +154,22 @@ inline ContactTimes contact_times(const LevelIce& s) {
           LinearContact<double>(s.ice_steel).contact_time(m)};
 }
 
+/// The scene's simulation of the particles ps, with no bonds yet (a distributed run's rank, whose
+/// bonds come with its particles: mpi::BondedRun's factory); add the structures to it.
+template <class Damping, class State = double>
+IceSim<Damping, State> ice_sim(const LevelIce& s, ParticleStore<double> ps, Damping damping) {
+  return IceSim<Damping, State>(std::move(ps), LinearContact<double>(s.ice_ice),
+                                IceBondOf<State>(s.bp, MohrCoulomb<double>(s.mc)), CellList{},
+                                s.water(), damping, VelocityVerlet{}, s.so);
+}
+
 /// The simulation of a sheet (every touching pair bonded); add the structures to it.
 /// State: the type the bonds keep their loads in (double, or float: mixed precision).
 template <class Damping, class State = double>
 std::unique_ptr<IceSim<Damping, State>> make_ice_sim(const LevelIce& s, ParticleStore<double> ps,
                                                      Damping damping) {
-  auto sim = std::make_unique<IceSim<Damping, State>>(
-      std::move(ps), LinearContact<double>(s.ice_ice),
-      IceBondOf<State>(s.bp, MohrCoulomb<double>(s.mc)), CellList{}, s.water(), damping,
-      VelocityVerlet{}, s.so);
+  auto sim =
+      std::make_unique<IceSim<Damping, State>>(ice_sim<Damping, State>(s, std::move(ps), damping));
   sim->bond_touching();
   return sim;
 }

@@ -74,6 +74,31 @@ TEST_CASE("io::CsvWriter writes the file only on close, atomically", "[unit][io]
   CHECK_THROWS_AS(io::CsvWriter(dir / "none.csv", {}), icedem::InputError);
 }
 
+TEST_CASE("io::CsvWriter abandoned before its first row keeps the user's file", "[unit][io]") {
+  // a program that fails in its set-up (a refused --restart) destroys its writers unwinding: the
+  // records of the earlier run must survive, not become a bare header
+  const fs::path dir = io_fresh_dir("csv_abandoned");
+  const fs::path file = dir / "loads.csv";
+  {
+    io::CsvWriter w(file, {{"time", "s"}});
+    w.row({1.0});
+    w.row({2.0});
+  }
+  REQUIRE(io::read_csv(file).rows.size() == 2);
+  try {
+    io::CsvWriter w(file, {{"time", "s"}});
+    throw std::runtime_error("set-up failed");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK(io::read_csv(file).rows.size() == 2);  // untouched
+  {
+    io::CsvWriter w(dir / "empty.csv", {{"time", "s"}});
+    w.close();  // an explicit close writes the empty table
+  }
+  CHECK(io::read_csv(dir / "empty.csv").rows.empty());
+  CHECK(io_temp_leftovers(dir).empty());
+}
+
 TEST_CASE("io::read_csv rejects malformed files naming the line", "[unit][io]") {
   const fs::path dir = io_fresh_dir("csv_malformed");
   auto msg = [&](const std::string& text) {
