@@ -5,7 +5,8 @@
 // - a run restarted from a checkpoint reaches the same state hash as the uninterrupted run, on 1
 //   and on 2 threads, and writes the same CSV byte for byte and the same results (the checkpoint
 //   carries the program's history);
-// - a restart with an option that shapes the state changed is refused naming that option;
+// - a restart with an option that shapes the state changed is refused naming that option, and
+//   leaves the CSVs already in --out as they were;
 // - a run killed mid-way and restarted into its own output directory continues the VTK series
 //   and its .pvd (frames named by step: nothing overwritten, nothing listed twice);
 // - the plot is run without a shell (an output path with $(...) and a quote is a path), and a
@@ -143,6 +144,10 @@ TEST_CASE("every program restarts bitwise on 1 and 2 threads, and refuses anothe
     for (std::size_t k = 0; k + 1 < args.size(); ++k)
       if (args[k] == c.changed[0]) args[k + 1] = c.changed[1], replaced = true;
     if (!replaced) args.insert(args.end(), c.changed.begin(), c.changed.end());
+    // the records the user has in --out: a refused restart must leave them as they are (the
+    // writers built before the refusal once replaced each with a bare header as they unwound)
+    fs::create_directories(m);
+    for (const auto& f : c.csvs) fs::copy_file(a / f, m / f);
     const auto rm = run_example(
         c.program, with(args, {"--restart", (a / "checkpoint.ickp").string(), "--out", m.string()}),
         dir(), c.program + "_mismatch");
@@ -151,6 +156,10 @@ TEST_CASE("every program restarts bitwise on 1 and 2 threads, and refuses anothe
     CHECK(count_lines(rm.err) == 1);
     CHECK(rm.err.find("configuration '" + c.changed[0] + "'") != std::string::npos);
     CHECK(!fs::exists(m / "summary.json"));
+    for (const auto& f : c.csvs) {
+      INFO("file " << f << " after the refused restart");
+      CHECK(slurp(m / f) == slurp(a / f));
+    }
   }
 }
 
