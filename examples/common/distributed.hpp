@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/checkpointing.hpp"
 #include "common/ice_options.hpp"
@@ -44,6 +46,9 @@ struct DistributedRecord {
   std::size_t structure = 0;  ///< whose F_x the progress lines show
   bool checkpoints = false;   ///< this run takes --checkpoint-every and --restart
   bool frames = false;        ///< this run writes --vtk-every frames into sc.out
+  /// The compliant mounts' recorders (sampled with the loads; a checkpoint carries each under
+  /// its key).
+  std::vector<std::pair<std::string, load::ResponseRecorder*>> responses;
 };
 
 /// Runs sim (built whole on every rank, its bond fields drawn: initialize() it first) on every
@@ -74,6 +79,8 @@ bool run_distributed(const Options& o, const IceScene& sc, std::unique_ptr<Sim>&
       run = mpi::BondedRun<Sim>::from_checkpoint(file, make, std::nullopt, needs.width(), needs,
                                                  migrate_every, comm);
       restore_records(run->restored_payload(), rec, r);
+      for (const auto& [key, resp] : how.responses)
+        restore_response(run->restored_payload(), *resp, key);
     } catch (const icedem::FormatError& e) {
       throw UsageError(std::string("--restart: ") + e.what());
     }
@@ -89,25 +96,29 @@ bool run_distributed(const Options& o, const IceScene& sc, std::unique_ptr<Sim>&
     if (me == 0) std::filesystem::create_directories(sc.out);
     hooks.checkpoint_every = every;
     hooks.checkpoint = sc.out / "checkpoint.ickp";
-    hooks.payload = [&rec, &r] {
+    hooks.payload = [&rec, &r, &how] {
       Payload p;
       p.put("recorder", rec.state());
       p.put("run", r.state());
+      for (const auto& [key, resp] : how.responses) p.put(key, resp->state());
       return p.str();
     };
   }
   std::optional<io::FrameSeries<Sim>> frames;
-  if (how.frames && sc.vtk_every > 0) {
+  const bool framed = how.frames && sc.vtk_every > 0;
+  if (framed) {
     // rank 0 writes the frames of the gathered run (a restart continues the collections)
     auto now = start > 0 ? run->gather_whole() : nullptr;
     if (me == 0) frames.emplace(sc.out, sc.vtk_every, start > 0 ? *now : *sim, start > 0);
-    hooks.after_records = [&frames, every = sc.vtk_every](mpi::BondedRun<Sim>& rn,
-                                                          std::int64_t st) {
-      if (st % every != 0) return;
-      auto whole = rn.gather_whole();
-      if (whole) frames->maybe(*whole);
-    };
   }
+  hooks.after_records = [&](mpi::BondedRun<Sim>& rn, std::int64_t st) {
+    // the mounts are the same on every rank: each records, rank 0's writes
+    if (st % plan.every == 0)
+      for (const auto& resp : how.responses) resp.second->sample(rn.local());
+    if (!framed || st % sc.vtk_every != 0) return;
+    auto whole = rn.gather_whole();
+    if (whole) frames->maybe(*whole);
+  };
   if (!sc.quiet && me == 0)
     info() << how.label << ": " << np << " ranks"
            << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string()) << "\n";

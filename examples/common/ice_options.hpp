@@ -408,10 +408,18 @@ StepPlan plan_steps(const IceScene& s, Sim& sim, double duration) {
 }
 
 /// The response recorder's record from a restored checkpoint's payload.
+/// The program's part of a checkpoint's payload: a distributed run's checkpoint
+/// (mpi::BondedRun::save_checkpoint) puts its step count first.
+inline std::string program_payload(const std::string& payload) {
+  const std::string key = "BondedRun steps ";
+  const std::size_t eol = payload.rfind(key, 0) == 0 ? payload.find('\n') : std::string::npos;
+  return eol == std::string::npos ? payload : payload.substr(eol + 1);
+}
+
 inline void restore_response(const std::string& payload, load::ResponseRecorder& resp,
                              const std::string& key = "response") {
   try {
-    resp.restore(Payload::parse(payload).get(key));
+    resp.restore(Payload::parse(program_payload(payload)).get(key));
   } catch (const InputError& e) {
     throw UsageError(std::string("--restart: the checkpoint's response record does not fit this "
                                  "run: ") +
@@ -422,10 +430,7 @@ inline void restore_response(const std::string& payload, load::ResponseRecorder&
 /// The recorder's and the run's records from a restored checkpoint's payload.
 inline void restore_records(const std::string& payload, load::LoadRecorder& rec,
                             scene::RunResult& run) {
-  // a distributed run's checkpoint (mpi::BondedRun::save_checkpoint) puts its step count first
-  const std::string key = "BondedRun steps ";
-  const std::size_t eol = payload.rfind(key, 0) == 0 ? payload.find('\n') : std::string::npos;
-  const Payload p = Payload::parse(eol == std::string::npos ? payload : payload.substr(eol + 1));
+  const Payload p = Payload::parse(program_payload(payload));
   try {
     rec.restore(p.get("recorder"));
     run.restore(p.get("run"));

@@ -13,8 +13,9 @@
 // distributed (mpi/bonded_run.hpp, docs/distributed.md): every rank builds the sheet, keeps its
 // share of a recursive bisection, and the run is bitwise the same on any N (the state hash and
 // loads.csv say so); rank 0 writes the records, the frames (of the run gathered), the
-// checkpoints (they restart on any rank count, or serially), the summary and the plot. Not yet
-// there: --inflow, a compliant cone, --scalar mixed, --damping (refused by name).
+// checkpoints (they restart on any rank count, or serially), the summary and the plot; a
+// compliant cone's mount moves alike on every rank. Not yet there: --inflow, --scalar mixed,
+// --damping (refused by name).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -81,7 +82,9 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     const bool writes = world_rank() == 0;
     load::LoadRecorder rec({cone}, {writes ? sc.out / "loads.csv" : fs::path{}});
     std::unique_ptr<load::ResponseRecorder> resp;
-    if (sc.compliant()) resp = std::make_unique<load::ResponseRecorder>(0, sc.out / "response.csv");
+    if (sc.compliant())
+      resp = std::make_unique<load::ResponseRecorder>(
+          0, writes ? sc.out / "response.csv" : fs::path{});
     scene::RunResult run;
     std::int64_t start = 0;
 #ifdef ICEDEM_EXAMPLE_MPI
@@ -95,15 +98,17 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
         auto make = [&sc, shape, damping,
                      config = cli::ice_configuration(o, Ls, W)](ParticleStore<double> p) {
           auto s = scene::ice_sim(sc, std::move(p), damping);
-          s.add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+          const auto c = s.add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
+          if (sc.compliant()) s.add_mount(sc.mount_params(), {c});
           s.options().configuration = config;  // a restart with other options is refused
           return s;
         };
         if (writes && sc.vtk_every > 0) io::profile_surface(shape, 0, 0).write(sc.out / "cone.vtp");
         cli::start_log();
-        if (!cli::run_distributed(o, sc, sim, make, plan, rec, run, start,
-                                  {"cone", cone, true, true}))
-          return 0;
+        cli::DistributedRecord how{"cone", cone, true, true, {}};
+        if (resp) how.responses.emplace_back("response", resp.get());
+        if (!cli::run_distributed(o, sc, sim, make, plan, rec, run, start, how)) return 0;
+        if (resp) resp->close();
       } else {
         throw cli::UsageError("--scalar mixed or --damping: not under mpirun yet");
       }
@@ -405,7 +410,6 @@ int main(int argc, char** argv) {
         throw cli::UsageError(what + ": not under mpirun yet (docs/distributed.md)");
       };
       if (sc.inflow) refuse("--inflow");
-      if (sc.compliant()) refuse("--structure-frequency (a compliant cone)");
       // one policy set is compiled distributed: double bond loads, no numerical damping
       if (sc.mixed_precision) refuse("--scalar = mixed");
       if (sc.damping > 0) refuse("--damping = " + o.str("damping"));

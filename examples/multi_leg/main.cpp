@@ -38,15 +38,17 @@ namespace fs = std::filesystem;
 namespace {
 
 #ifdef ICEDEM_EXAMPLE_MPI
-/// A distributed rank's Simulation of the scene with cones at `legs` (for the factory of
-/// cli::run_distributed); configuration: what a checkpoint must be restarted with.
+/// A distributed rank's Simulation of the scene with cones at `legs` on the mounts of `like`
+/// (their parameters and legs; for the factory of cli::run_distributed); configuration: what a
+/// checkpoint must be restarted with.
 template <class Sim, class Damping>
-auto leg_factory(const cli::IceScene& sc, const std::vector<scene::Leg>& legs, Damping damping,
-                 std::string configuration) {
-  return [&sc, legs, damping, configuration](ParticleStore<double> p) {
+auto leg_factory(const cli::IceScene& sc, const std::vector<scene::Leg>& legs, const Sim& like,
+                 Damping damping, std::string configuration) {
+  return [&sc, legs, mounts = like.mounts(), damping, configuration](ParticleStore<double> p) {
     auto s = scene::ice_sim(sc, std::move(p), damping);
     for (const auto& l : legs)
       s.add_structure(sc.cone.at(l.x, l.y), LinearContact<double>(sc.ice_steel), l.name);
+    for (const auto& m : mounts) s.add_mount(m.params, m.structures);
     s.options().configuration = configuration;
     return s;
   };
@@ -101,7 +103,6 @@ int main(int argc, char** argv) {
         throw cli::UsageError(what + ": not under mpirun yet (docs/distributed.md)");
       };
       if (sc.inflow) refuse("--inflow");
-      if (sc.compliant()) refuse("--structure-frequency (a compliant jacket)");
       if (sc.damping > 0) refuse("--damping = " + o.str("damping"));
     }
 #endif
@@ -147,7 +148,8 @@ int main(int argc, char** argv) {
           }
           for (std::size_t m = 0; m < resp_names.size(); ++m)
             resp.push_back(std::make_unique<load::ResponseRecorder>(
-                m, sc.out / ("response_" + resp_names[m] + ".csv")));
+                m, cli::world_rank() == 0 ? sc.out / ("response_" + resp_names[m] + ".csv")
+                                          : fs::path{}));
         }
         const auto plan = cli::plan_steps(sc, *sim, T);
         if (!sc.quiet)
@@ -168,8 +170,12 @@ int main(int argc, char** argv) {
           if constexpr (std::is_same_v<decltype(damping), NoDamping>) {
             sim->initialize();  // the strength scatter: bond fields, they travel with the bonds
             cli::start_log();
-            report = cli::run_distributed(o, sc, sim, leg_factory<Sim>(sc, legs, damping, config),
-                                          plan, rec, run, start, {"jacket", ids[up], true, true});
+            cli::DistributedRecord how{"jacket", ids[up], true, true, {}};
+            for (std::size_t m = 0; m < resp.size(); ++m)
+              how.responses.emplace_back("response_" + resp_names[m], resp[m].get());
+            report = cli::run_distributed(o, sc, sim, leg_factory(sc, legs, *sim, damping, config),
+                                          plan, rec, run, start, how);
+            for (auto& r : resp) r->close();
           } else {
             throw cli::UsageError("--damping: not under mpirun yet");
           }
@@ -225,8 +231,8 @@ int main(int argc, char** argv) {
               scene::Leg alone = legs[up];
               alone.name = "isolated";
               std::int64_t istart = 0;
-              cli::run_distributed(o, sc, isim, leg_factory<Sim>(sc, {alone}, damping, config),
-                                   iplan, irec, irun, istart, {"isolated", c, false, false});
+              cli::run_distributed(o, sc, isim, leg_factory(sc, {alone}, *isim, damping, config),
+                                   iplan, irec, irun, istart, {"isolated", c, false, false, {}});
             }
           }
 #endif

@@ -70,6 +70,36 @@ endif()
 message(STATUS "cone_ice: state hash ${h} and loads.csv (${n} lines) the same on 1 rank, on 2 "
                "(checkpoints, ${nf} frames) and restarted on 1 from the 2 ranks' step 9000")
 
+# cone_ice with a compliant cone (the mount moves alike on every rank, under the load summed
+# inside the step): the same, response.csv too, across a restart on another rank count; the
+# mount's energies booked once (rank 0's), so the same digits as on 1 rank
+set(compliant ${tiny} --structure-frequency 5 --structure-mass 2000)
+run_ranks(1 "${BIN}/cone_ice" "${WORK}/mount_np1" ${compliant})
+run_ranks(2 "${BIN}/cone_ice" "${WORK}/mount_np2" ${compliant} --checkpoint-every 9000)
+file(COPY_FILE "${WORK}/mount_np2/checkpoint.ickp" "${WORK}/mount_9000.ickp")
+run_ranks(1 "${BIN}/cone_ice" "${WORK}/mount_restart_np1" ${compliant} --checkpoint-every 9000
+          --restart "${WORK}/mount_9000.ickp")
+same_hash(cone_ice "${WORK}/mount_np1" "${WORK}/mount_np2" m)
+same_hash(cone_ice "${WORK}/mount_np1" "${WORK}/mount_restart_np1" mr)
+foreach(run IN ITEMS mount_np2 mount_restart_np1)
+  foreach(csv IN ITEMS loads.csv response.csv)
+    same_file(cone_ice "${WORK}/mount_np1/${csv}" "${WORK}/${run}/${csv}")
+  endforeach()
+endforeach()
+file(READ "${WORK}/mount_np1/summary.json" j1)
+file(READ "${WORK}/mount_np2/summary.json" j2)
+foreach(key IN ITEMS energy_structure_kinetic_j energy_structure_spring_j
+                     energy_dissipated_structure_j)
+  string(REGEX MATCH "\"${key}\": ([-0-9.e+]+)" _ "${j1}")
+  set(v1 "${CMAKE_MATCH_1}")
+  string(REGEX MATCH "\"${key}\": ([-0-9.e+]+)" _ "${j2}")
+  if(v1 STREQUAL "" OR NOT v1 STREQUAL CMAKE_MATCH_1)
+    message(FATAL_ERROR "programs: cone_ice's ${key} is '${v1}' on 1 rank, '${CMAKE_MATCH_1}' on 2")
+  endif()
+endforeach()
+message(STATUS "cone_ice, compliant cone: state hash ${m}, loads.csv and response.csv the same on "
+               "1 rank, on 2 and restarted on 1; the mount's energies as on 1 rank")
+
 # multi_leg: two legs 0.9 m apart, then the isolated cone
 set(jacket ${scene} --spacing 0.9 --duration 0.3)
 run_ranks(1 "${BIN}/multi_leg" "${WORK}/jacket_np1" ${jacket})

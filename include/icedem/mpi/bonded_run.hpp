@@ -19,8 +19,9 @@
 //
 // What it covers: bonds, sphere-sphere contacts, rigid structures, body forces and damping that
 // act per particle (or read the particle's own bonds), velocity Verlet; the crack log and the
-// energy ledger of the whole run. Not yet: compliant mounts (refused), particles added or
-// removed during the run (inflow).
+// energy ledger of the whole run; compliant mounts (the structures' loads are summed over the
+// ranks inside the step, before the mounts take them: Simulation::set_before_settle; every rank
+// integrates the same mount). Not yet: particles added or removed during the run (inflow).
 //
 // Needs MPI (link icedem::mpi). Collective: every rank constructs it and calls run() and
 // state_hash() alike.
@@ -68,7 +69,7 @@ class BondedRun {
             double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
             bool loads_carried = false)
       : BondedRun(std::move(owned), std::move(bonds), std::move(make), std::move(d), halo, needs,
-                  rebuild_every, comm, loads_carried, {}, {}, 0.0, 0) {}
+                  rebuild_every, comm, loads_carried, {}, {}, 0.0, 0, {}) {}
 
   /// Restarts a run from save_checkpoint's file on this communicator's ranks, however many
   /// wrote it: every rank reads the file, keeps what decomposition d gives it (none: recursive
@@ -96,10 +97,10 @@ class BondedRun {
     std::vector<detail::StructureState<S>> states;
     detail::histories_of(
         whole, [](index_t) { return true; }, carried, states);
-    std::unique_ptr<BondedRun> r(new BondedRun(std::move(share.particles), std::move(share.bonds),
-                                               std::move(make), std::move(*d), halo, needs,
-                                               rebuild_every, comm, true, std::move(carried),
-                                               std::move(states), whole.time(), whole.steps()));
+    std::unique_ptr<BondedRun> r(
+        new BondedRun(std::move(share.particles), std::move(share.bonds), std::move(make),
+                      std::move(*d), halo, needs, rebuild_every, comm, true, std::move(carried),
+                      std::move(states), whole.time(), whole.steps(), whole.mounts()));
     r->restored_ = pay.substr(eol + 1);
     if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
       for (const auto& e : whole.cracks().events()) r->cracks_.push_back(detail::record(e));
@@ -150,6 +151,7 @@ class BondedRun {
     detail::put_structures(*whole, structures_);
     whole->continue_from(time_, steps_, detail::crack_log(std::move(cracks_all)), sums);
     whole->initialize_with_loads();  // a serial load continues from the carried loads too
+    detail::put_mounts(*whole, mounts_);
     detail::put_histories(*whole, carried, nullptr);
     return whole;
   }
@@ -165,7 +167,7 @@ class BondedRun {
       if (since_ == every_) rebuild();
       sim_->step(dt);
       detail::collect_cracks(*sim_, is_owned_, seen_, cracks_);
-      reduce_structures();
+      if (mounts_.empty()) reduce_structures();  // (with mounts: summed inside the step)
       ++since_;
       ++steps_;
     }
@@ -225,7 +227,13 @@ class BondedRun {
   /// sums are taken in another order). Not yet right for structures that move (their work
   /// reads each rank's part of the load at the end of a step). Collective.
   [[nodiscard]] EnergyLedger energy() const {
-    return detail::sum_ledgers(add_running(sim_->energy(), base_), comm_);
+    EnergyLedger e = add_running(sim_->energy(), base_);
+    if (!mounts_.empty() && rank_of(comm_) != 0) {
+      // every rank integrates the same mounts under the same summed loads: rank 0's books
+      e.structure_kinetic = e.structure_elastic = 0;
+      e.dissipated_structure = e.work_structures = 0;
+    }
+    return detail::sum_ledgers(e, comm_);
   }
   /// The bonds broken so far in the whole run (the crack log's size). Collective.
   [[nodiscard]] long long breaks() const {
@@ -278,6 +286,7 @@ class BondedRun {
   std::vector<detail::Carried<S>> carried_;
   bool everywhere_ = false;
   std::vector<detail::StructureState<S>> structures_;  ///< to carry (empty: the factory's)
+  std::vector<Mount<S>> mounts_;                       ///< the mounts' state to carry
   double time_ = 0;                                    ///< the run's clock at the last harvest
   std::vector<detail::CrackRecord> cracks_;  ///< the breaks of the bonds held here (when held)
   std::size_t seen_ = 0;                     ///< events of the rank's Simulation collected
@@ -288,7 +297,8 @@ class BondedRun {
   BondedRun(ParticleStore<S> owned, RankBonds<BS> bonds, Make make, domain::Decomposition d,
             double halo, const domain::HaloNeeds& needs, std::int64_t rebuild_every, MPI_Comm comm,
             bool loads_carried, std::vector<detail::Carried<S>> carried,
-            std::vector<detail::StructureState<S>> states, double time, std::int64_t steps)
+            std::vector<detail::StructureState<S>> states, double time, std::int64_t steps,
+            std::vector<Mount<S>> mounts)
       : owned_(std::move(owned)),
         bonds_(std::move(bonds)),
         make_(std::move(make)),
@@ -300,6 +310,7 @@ class BondedRun {
         carried_(std::move(carried)),
         everywhere_(true),
         structures_(std::move(states)),
+        mounts_(std::move(mounts)),
         time_(time) {
     steps_ = steps;
     domain::check_halo(halo, needs);
@@ -364,6 +375,7 @@ class BondedRun {
     detail::histories_of(
         *sim_, [&](index_t i) { return is_owned_[static_cast<std::size_t>(i)] != 0; }, carried_,
         structures_);
+    mounts_ = sim_->mounts();
   }
 
   /// Migration, halo, copies of the bonds held across faces, and the rank's Simulation.
@@ -446,10 +458,6 @@ class BondedRun {
     if (sim_) builds_ += sim_->rebuilds(), base_ = add_running(base_, sim_->energy());
     ++assemblies_;
     sim_ = std::make_unique<Sim>(make_(std::move(p)));
-    if (!sim_->mounts().empty())
-      throw InputError(
-          "BondedRun: compliant mounts are not distributed yet (a mount's motion "
-          "reads its structures' load within the step)");
     auto& opt = sim_->options();
     opt.bond_sum_order = BondSumOrder::by_bond;
     opt.contact_sum_order = ContactSumOrder::by_pair;
@@ -468,12 +476,16 @@ class BondedRun {
       check(MPI_Allreduce(&v, &any, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce");
       return any != 0;
     });
+    // compliant mounts take the loads summed over every rank, inside the step
+    if (!sim_->mounts().empty()) sim_->set_before_settle([this] { reduce_structures(); });
     detail::put_structures(*sim_, structures_);
     if (first) {
       sim_->initialize();  // the loads of the first configuration, as a serial run's first step
       reduce_structures();
+      mounts_ = sim_->mounts();
     } else {
       sim_->initialize_with_loads();
+      detail::put_mounts(*sim_, mounts_);  // (their accelerations as carried, not recomputed)
     }
     // the histories into the new lists: routed to the owners of their ends, unless every rank
     // has all of them (a restart)

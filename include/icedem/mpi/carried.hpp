@@ -10,6 +10,7 @@
 
 #include "../bond/crack_log.hpp"
 #include "../core/error.hpp"
+#include "../geometry/mount.hpp"
 #include "../particles/particle_store.hpp"
 #include "../sim/energy.hpp"
 #include "bonds.hpp"
@@ -235,6 +236,23 @@ void put_structures(Sim& sim, const std::vector<StructureState<typename Sim::sca
     list[k].force = states[k].force;
     list[k].moment = states[k].moment;
     list[k].contacts = states[k].contacts;
+  }
+}
+
+/// The compliant mounts' motion (u, v, a, the load) into sim's, which the factory made with the
+/// same mounts; nothing when none is carried.
+template <class Sim>
+void put_mounts(Sim& sim, const std::vector<Mount<typename Sim::scalar>>& carried) {
+  auto& list = sim.mounts();
+  if (carried.empty() && list.empty()) return;
+  if (list.size() != carried.size())
+    throw InputError("BondedRun: the factory makes " + std::to_string(list.size()) +
+                     " compliant mounts, the run has " + std::to_string(carried.size()));
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    list[k].u = carried[k].u;
+    list[k].v = carried[k].v;
+    list[k].a = carried[k].a;
+    list[k].force = carried[k].force;
   }
 }
 

@@ -216,6 +216,9 @@ class Simulation {
     return k;
   }
   [[nodiscard]] const std::vector<Mount<S>>& mounts() const noexcept { return structures_.mounts; }
+  /// The mounts, to carry their state into another Simulation of the same scene (a distributed
+  /// run's re-assembly: u, v, a and force).
+  [[nodiscard]] std::vector<Mount<S>>& mounts() noexcept { return structures_.mounts; }
   [[nodiscard]] const Mount<S>& mount(std::size_t k) const { return structures_.mounts.at(k); }
 
   // ---------------------------------------------------------------- time-step guard
@@ -258,6 +261,11 @@ class Simulation {
   /// (mpi/bonded_run.hpp). Empty: nothing is called. Velocity Verlet only (a staggered scheme
   /// would need it at its starting half kick too): refused for the others.
   void set_before_loads(std::function<void(ParticleStore<S>&)> f);
+  /// Called in every step once the structures' loads are known and before the compliant mounts
+  /// take them (and in initialize(), before the mounts' first accelerations): where a
+  /// distributed run sums its structures' loads over the ranks (mpi/bonded_run.hpp). Empty:
+  /// nothing is called.
+  void set_before_settle(std::function<void()> f) { before_settle_ = std::move(f); }
   /// Called in every step with whether this simulation's particles ask for a neighbour-list
   /// rebuild; it rebuilds if f says so (a distributed run: any rank asks, all rebuild, so that
   /// the rebuilds fall on the same steps on every rank count). Empty: its own decision.
@@ -499,6 +507,7 @@ class Simulation {
   Mat3X<S> x_build_, vpred_;  ///< positions at the last rebuild; predicted end-of-step velocity
   std::string restored_payload_;
   std::function<void(ParticleStore<S>&)> before_loads_;
+  std::function<void()> before_settle_;
   std::function<bool(bool)> rebuild_vote_;
   S skin_ = 0;
   double time_ = 0, guard_dt_ = -1;

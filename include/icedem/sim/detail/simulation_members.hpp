@@ -188,7 +188,10 @@ void ICEDEM_SIMULATION::step(S dt) {
   update_broadphase();                   // 2. topology / broadphase
   compute_loads(dt);                     // 3. bond, contact, structure and body-force stages
   commit_breaks(dt);  // 4. breakage (the broken bonds' loads come off: they break now)
-  if constexpr (sync) structures_.settle(dt, ledger_);  // compliant mounts, second half
+  if constexpr (sync) {
+    if (before_settle_) before_settle_();  // a distributed run's structure loads, summed
+    structures_.settle(dt, ledger_);       // compliant mounts, second half
+  }
   if (opt_.track_energy) boundary_work(dt, sync ? 0.5 : 1.0);
   const auto r2 = integrator_.after_forces(p_, dt, damping_);  // 5. integrate, second part
   if constexpr (!sync) structures_.move(dt);
@@ -202,6 +205,7 @@ void ICEDEM_SIMULATION::initialize() {
   prepare_topology();
   update_broadphase(true);
   compute_loads(S(0));
+  if (before_settle_) before_settle_();
   structures_.start_mounts();
   initialized_ = true;
 }
