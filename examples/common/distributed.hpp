@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <icedem/mpi/open_boundaries.hpp>
 #include <icedem/mpi/recorded.hpp>
 #include <iostream>
 #include <memory>
@@ -58,12 +59,15 @@ struct DistributedRecord {
 /// checkpoints (<out>/checkpoint.ickp) hold the records so far and restart on any rank count;
 /// frames are written by rank 0 from the gathered run. Afterwards rank 0's sim is the whole run
 /// gathered (what the report reads) and true is returned; the other ranks get false. start:
-/// the step the run started from (a restart's). Collective.
+/// the step the run started from (a restart's). boundaries: --inflow's sheet inflow and
+/// outflow (none: a closed sheet). Collective.
 template <class Sim>
 bool run_distributed(const Options& o, const IceScene& sc, std::unique_ptr<Sim>& sim,
                      typename mpi::BondedRun<Sim>::Make make, const StepPlan& plan,
                      load::LoadRecorder& rec, scene::RunResult& r, std::int64_t& start,
-                     const DistributedRecord& how) {
+                     const DistributedRecord& how,
+                     const std::optional<std::pair<scene::SheetInflow, scene::SheetOutflow>>&
+                         boundaries = std::nullopt) {
   const MPI_Comm comm = MPI_COMM_WORLD;
   const int me = mpi::rank_of(comm), np = mpi::size_of(comm);
   // the halo: the longest bond (5 % of stretch beyond its length now) or the contact range, and
@@ -119,6 +123,10 @@ bool run_distributed(const Options& o, const IceScene& sc, std::unique_ptr<Sim>&
     auto whole = rn.gather_whole();
     if (whole) frames->maybe(*whole);
   };
+  if (boundaries)
+    hooks.between = [&boundaries](mpi::BondedRun<Sim>& rn) {
+      mpi::apply_open_boundaries(rn, boundaries->first, boundaries->second);
+    };
   if (!sc.quiet && me == 0)
     info() << how.label << ": " << np << " ranks"
            << (start > 0 ? ", restarted at step " + std::to_string(start) : std::string()) << "\n";

@@ -14,8 +14,9 @@
 // share of a recursive bisection, and the run is bitwise the same on any N (the state hash and
 // loads.csv say so); rank 0 writes the records, the frames (of the run gathered), the
 // checkpoints (they restart on any rank count, or serially), the summary and the plot; a
-// compliant cone's mount moves alike on every rank. Not yet there: --inflow, --scalar mixed,
-// --damping (refused by name).
+// compliant cone's mount moves alike on every rank, --inflow's ice enters and leaves the run
+// as a whole (mpi/open_boundaries.hpp). Not yet there: --scalar mixed, --damping (refused by
+// name).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "common/checkpointing.hpp"
 #include "common/ice_options.hpp"
@@ -67,12 +69,14 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
     const std::size_t cone = sim->add_structure(shape, LinearContact<double>(sc.ice_steel), "cone");
     // --inflow: the edge is where the sheet was built (before any restart), ice leaves past
     // outflow_x() or off the sheet's lane (outflow_y()); both act between steps
+    std::optional<std::pair<scene::SheetInflow, scene::SheetOutflow>> open;
     std::function<void(Sim&)> between;
     if (sc.inflow) {
-      between = [in = scene::SheetInflow::of(*sim, sc.sheet.lattice, sc.d, sc.v),
-                 out = scene::SheetOutflow{sc.outflow_x(), 0.0, sc.outflow_y(W)}](Sim& s) {
-        in.apply(s);
-        out.apply(s);
+      open.emplace(scene::SheetInflow::of(*sim, sc.sheet.lattice, sc.d, sc.v),
+                   scene::SheetOutflow{sc.outflow_x(), 0.0, sc.outflow_y(W)});
+      between = [&open](Sim& s) {
+        open->first.apply(s);
+        open->second.apply(s);
       };
     }
     // a compliant cone: the leg on a linear oscillator in x and y (--structure-frequency)
@@ -107,7 +111,7 @@ int run_seed(cli::Options& o, const cli::IceScene& sc, double Ls, double W, Seed
         cli::start_log();
         cli::DistributedRecord how{"cone", cone, true, true, {}};
         if (resp) how.responses.emplace_back("response", resp.get());
-        if (!cli::run_distributed(o, sc, sim, make, plan, rec, run, start, how)) return 0;
+        if (!cli::run_distributed(o, sc, sim, make, plan, rec, run, start, how, open)) return 0;
         if (resp) resp->close();
       } else {
         throw cli::UsageError("--scalar mixed or --damping: not under mpirun yet");
@@ -409,7 +413,6 @@ int main(int argc, char** argv) {
       auto refuse = [](const std::string& what) {
         throw cli::UsageError(what + ": not under mpirun yet (docs/distributed.md)");
       };
-      if (sc.inflow) refuse("--inflow");
       // one policy set is compiled distributed: double bond loads, no numerical damping
       if (sc.mixed_precision) refuse("--scalar = mixed");
       if (sc.damping > 0) refuse("--damping = " + o.str("damping"));

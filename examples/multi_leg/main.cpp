@@ -20,8 +20,10 @@
 #include <icedem/scene/inflow.hpp>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/checkpointing.hpp"
@@ -102,7 +104,6 @@ int main(int argc, char** argv) {
       auto refuse = [](const std::string& what) {
         throw cli::UsageError(what + ": not under mpirun yet (docs/distributed.md)");
       };
-      if (sc.inflow) refuse("--inflow");
       if (sc.damping > 0) refuse("--damping = " + o.str("damping"));
     }
 #endif
@@ -115,14 +116,20 @@ int main(int argc, char** argv) {
         using Sim = std::decay_t<decltype(*sim)>;
         // --inflow: level ice enters at the edge the sheet was built with (before any restart),
         // ice leaves past the most downstream leg or off the sheet's lane; both between steps
-        auto open_boundaries = [&](Sim& s) -> std::function<void(Sim&)> {
+        using Boundaries = std::optional<std::pair<scene::SheetInflow, scene::SheetOutflow>>;
+        auto boundaries_of = [&](const Sim& s) -> Boundaries {
+          if (!sc.inflow) return std::nullopt;
+          return std::pair{scene::SheetInflow::of(s, sc.sheet.lattice, sc.d, sc.v),
+                           scene::SheetOutflow{jk.outflow_x, sheet.y_centre, jk.outflow_y}};
+        };
+        auto open_boundaries = [&](const Sim& s) -> std::function<void(Sim&)> {
           if (!sc.inflow) return {};
-          return [in = scene::SheetInflow::of(s, sc.sheet.lattice, sc.d, sc.v),
-                  out = scene::SheetOutflow{jk.outflow_x, sheet.y_centre, jk.outflow_y}](Sim& t) {
-            in.apply(t);
-            out.apply(t);
+          return [b = *boundaries_of(s)](Sim& t) {
+            b.first.apply(t);
+            b.second.apply(t);
           };
         };
+        const Boundaries jacket_boundaries = boundaries_of(*sim);
         const auto between = open_boundaries(*sim);
         std::vector<std::size_t> ids;
         std::vector<fs::path> csvs;
@@ -174,7 +181,7 @@ int main(int argc, char** argv) {
             for (std::size_t m = 0; m < resp.size(); ++m)
               how.responses.emplace_back("response_" + resp_names[m], resp[m].get());
             report = cli::run_distributed(o, sc, sim, leg_factory(sc, legs, *sim, damping, config),
-                                          plan, rec, run, start, how);
+                                          plan, rec, run, start, how, jacket_boundaries);
             for (auto& r : resp) r->close();
           } else {
             throw cli::UsageError("--damping: not under mpirun yet");
@@ -232,7 +239,8 @@ int main(int argc, char** argv) {
               alone.name = "isolated";
               std::int64_t istart = 0;
               cli::run_distributed(o, sc, isim, leg_factory(sc, {alone}, *isim, damping, config),
-                                   iplan, irec, irun, istart, {"isolated", c, false, false, {}});
+                                   iplan, irec, irun, istart, {"isolated", c, false, false, {}},
+                                   boundaries_of(*isim));
             }
           }
 #endif

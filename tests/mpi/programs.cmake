@@ -100,6 +100,28 @@ endforeach()
 message(STATUS "cone_ice, compliant cone: state hash ${m}, loads.csv and response.csv the same on "
                "1 rank, on 2 and restarted on 1; the mount's energies as on 1 rank")
 
+# cone_ice --inflow (ice enters upstream, leaves downstream: BondedRun::reshape at each event)
+# on a sheet 0.8 m long for 1 s (the sheet travels its own length): the same on 1 and 2 ranks and
+# restarted on 1 from the 2 ranks' step 25000
+set(open ${scene} --duration 1.0 --inflow --sheet-length 0.8 --sheet-width 1.2
+         --outflow-distance 0.6 --checkpoint-every 25000)
+run_ranks(1 "${BIN}/cone_ice" "${WORK}/open_np1" ${open})
+run_ranks(2 "${BIN}/cone_ice" "${WORK}/open_np2" ${open})
+file(COPY_FILE "${WORK}/open_np2/checkpoint.ickp" "${WORK}/open_25000.ickp")
+run_ranks(1 "${BIN}/cone_ice" "${WORK}/open_restart_np1" ${open} --restart
+          "${WORK}/open_25000.ickp")
+same_hash(cone_ice "${WORK}/open_np1" "${WORK}/open_np2" o)
+same_hash(cone_ice "${WORK}/open_np1" "${WORK}/open_restart_np1" or)
+same_file(cone_ice "${WORK}/open_np1/loads.csv" "${WORK}/open_np2/loads.csv")
+same_file(cone_ice "${WORK}/open_np1/loads.csv" "${WORK}/open_restart_np1/loads.csv")
+file(READ "${WORK}/open_np2/summary.json" jo)
+string(REGEX MATCH "\"energy_carried_in_j\": ([-0-9.e+]+)" _ "${jo}")
+if(NOT CMAKE_MATCH_1 GREATER 1)  # ice entered (41.9 J on this scene)
+  message(FATAL_ERROR "programs: cone_ice --inflow on 2 ranks carried in '${CMAKE_MATCH_1}' J")
+endif()
+message(STATUS "cone_ice --inflow: state hash ${o} and loads.csv the same on 1 rank, on 2 and "
+               "restarted on 1 (${CMAKE_MATCH_1} J carried in)")
+
 # multi_leg: two legs 0.9 m apart, then the isolated cone
 set(jacket ${scene} --spacing 0.9 --duration 0.3)
 run_ranks(1 "${BIN}/multi_leg" "${WORK}/jacket_np1" ${jacket})

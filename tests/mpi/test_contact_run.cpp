@@ -10,9 +10,14 @@
 // The state hash and the hash of the cone's load history (what cone_ice's load CSV is written
 // from) must equal the one-rank run's bit for bit, on 1 and 2 threads per rank; a checkpoint
 // written half way restarts on 1 rank and on the other ranks and continues bit for bit.
+//   - the floating cone scene with open boundaries (mpi/open_boundaries.hpp): a lattice period
+//     enters upstream early in the run and the sheet's outer rows leave its lane at once
+//     (BondedRun::reshape): the same bits as the one-rank run, the spheres that entered and
+//     left the same.
 #include <cstdio>
 #include <cstring>
 #include <icedem/mpi/bonded_run.hpp>
+#include <icedem/mpi/open_boundaries.hpp>
 #include <icedem/scene/level_ice.hpp>
 #include <icedem/scene/plate.hpp>
 #include <icedem/simulation.hpp>
@@ -299,6 +304,48 @@ void cone_checks() {
         static_cast<int>(one.intact), dt, steps, one.peak);
   expect(one.peak > 100, "cone: the peak load " + std::to_string(one.peak) + " N; want contact");
   scene_checks<ConeSim>("cone", p, ids.store, make_cone, needs, steps, dt);
+
+  // open boundaries: the inflow's edge set 0.99 of a period behind the guided column (a period
+  // enters after 1 mm of drift, ~100 steps), the outflow's lane 0.5 m either side of the centre
+  // line (the sheet is 1.2 m wide: its outer rows leave at the first step)
+  auto in = scene::SheetInflow::of(setup, s.sheet.lattice, s.d, s.v);
+  in.x_in -= 0.99 * in.period;
+  const scene::SheetOutflow out{10.0, 0.0, 0.5};
+  auto open_run = [&](MPI_Comm comm, long long& moved, std::size_t& n_end) {
+    const int n = mpi::size_of(comm), r = mpi::rank_of(comm);
+    const auto d = domain::Decomposition::rcb(p.x, n);
+    mpi::BondedRun<ConeSim> run(mpi::share_of(p, ids.store, d, r).particles,
+                                mpi::own_bonds(ids.store, p, d, r), make_cone, d, needs.width(),
+                                needs, 50, comm);
+    Outcome o;
+    moved = 0;
+    for (int k = 0; k < steps / 2; ++k) {
+      advance(run, 1, dt, o);
+      moved += mpi::apply_open_boundaries(run, in, out);
+    }
+    o.state = run.state_hash();
+    n_end = static_cast<std::size_t>(run.gathered().size());
+    o.energy = run.energy();
+    return o;
+  };
+  long long moved_one = 0, moved = 0;
+  std::size_t n_one = 0, n_all = 0;
+  const Outcome ref = open_run(MPI_COMM_SELF, moved_one, n_one);
+  const Outcome all = open_run(MPI_COMM_WORLD, moved, n_all);
+  const std::string line = "cone, open boundaries: " + std::to_string(nranks) + " ranks: state " +
+                           hex(all.state) + ", loads " + hex(all.loads) + ", " +
+                           std::to_string(moved) + " spheres in and out; one rank " +
+                           hex(ref.state) + ", " + hex(ref.loads) + ", " +
+                           std::to_string(moved_one);
+  expect(all.state == ref.state && all.loads == ref.loads && moved == moved_one, line);
+  // a period entered (a sheet row of 12 spheres x 2 layers) and the outer rows left
+  expect(me != 0 || (moved_one > 24 && n_one != static_cast<std::size_t>(p.size())),
+         line + ": want ice in and out (" + std::to_string(n_one) + " spheres at the end, " +
+             std::to_string(p.size()) + " at the start)");
+  std::string why;
+  expect(ledgers_agree(all.energy, ref.energy, why), line + " (energy ledger: " + why + ")");
+  expect(all.energy.carried_in != 0, line + ": nothing carried in or out in the ledger");
+  if (me == 0) std::printf("%s; %zu spheres at the end\n", line.c_str(), n_one);
 }
 }  // namespace
 

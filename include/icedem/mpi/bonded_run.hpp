@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -154,6 +155,64 @@ class BondedRun {
     detail::put_mounts(*whole, mounts_);
     detail::put_histories(*whole, carried, nullptr);
     return whole;
+  }
+
+  /// Changes the whole run between steps as a serial Simulation would be changed: the run is
+  /// gathered on rank 0 (gather_whole), f(whole) adds or removes particles there (open
+  /// boundaries: scene::SheetInflow, SheetOutflow) or changes them otherwise, and what it left
+  /// is shared out again (broadcast as checkpoint bytes, then cut by the present decomposition)
+  /// and goes on, loads carried. f sees the same whole run on every rank count, so the run stays
+  /// the same bits on any. Returns f's count (broadcast). The whole run passes through rank 0:
+  /// for rare events (an inflow every lattice period), not every step. Collective.
+  template <class F>
+  long long reshape(F&& f) {
+    auto whole = gather_whole();
+    std::string bytes, error;
+    long long count = 0;
+    if (whole) {
+      try {  // a refusal (InputError naming the value) stops every rank, not only rank 0
+        count = static_cast<long long>(f(*whole));
+        bytes = whole->checkpoint_bytes();
+        if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+          error = "BondedRun::reshape: the whole run is " + std::to_string(bytes.size()) +
+                  " bytes, more than one broadcast carries (2^31 - 1)";
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    agree_or_throw(error, comm_);
+    check(MPI_Bcast(&count, 1, MPI_LONG_LONG, 0, comm_), "MPI_Bcast");
+    auto size = static_cast<long long>(bytes.size());
+    check(MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, comm_), "MPI_Bcast");
+    bytes.resize(static_cast<std::size_t>(size));
+    check(MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, comm_), "MPI_Bcast");
+    Sim w = make_(ParticleStore<S>{});
+    w.restore_checkpoint(std::move(bytes), "BondedRun::reshape");
+    const int me = rank_of(comm_);
+    auto share = share_of(w.particles(), w.bonds(), d_, me);
+    owned_ = std::move(share.particles);
+    bonds_ = std::move(share.bonds);
+    parked_ = {};
+    detail::histories_of(
+        w, [](index_t) { return true; }, carried_, structures_);
+    everywhere_ = true;
+    mounts_ = w.mounts();
+    time_ = w.time();
+    steps_ = w.steps();
+    cracks_.clear();
+    builds_ += sim_->rebuilds();
+    sim_.reset();  // its running sums are in w's ledger
+    base_ = EnergyLedger{};
+    if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
+      for (const auto& e : w.cracks().events()) cracks_.push_back(detail::record(e));
+      base_ = running(w.energy());
+    }
+    assemble(false);
+    return count;
+  }
+  /// Whether local particle i (of local()) is owned here (not a ghost).
+  [[nodiscard]] bool owns(index_t i) const {
+    return is_owned_.at(static_cast<std::size_t>(i)) != 0;
   }
 
   // the rank's Simulation calls back into this object (the ghost refresh): it stays in place

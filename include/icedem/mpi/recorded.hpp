@@ -70,6 +70,9 @@ struct RecordedHooks {
   bool resumed = false;
   /// After each step's records (frames of the gathered run; collective).
   std::function<void(BondedRun<Sim>&, std::int64_t)> after_records;
+  /// Between steps, after the progress (open boundaries: apply_open_boundaries; collective);
+  /// on a resume also after the checkpoint step's records, as scene::run_recorded does.
+  std::function<void(BondedRun<Sim>&)> between;
 };
 
 /// Steps the run to step `steps` (from its own count), dt a step; rec accumulates every step
@@ -100,6 +103,7 @@ void run_recorded(BondedRun<Sim>& run, std::int64_t steps, double dt, std::int64
   };
   if (hooks.resumed) {
     records(run.steps());
+    if (hooks.between) hooks.between(run);
   } else {
     r.vmax = 0;
     r.energy_start = run.energy();
@@ -113,6 +117,7 @@ void run_recorded(BondedRun<Sim>& run, std::int64_t steps, double dt, std::int64
     }
     records(st);
     progress(run.local(), st);
+    if (hooks.between) hooks.between(run);
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rec.close();
