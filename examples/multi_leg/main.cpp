@@ -129,7 +129,6 @@ int main(int argc, char** argv) {
             b.second.apply(t);
           };
         };
-        const Boundaries jacket_boundaries = boundaries_of(*sim);
         const auto between = open_boundaries(*sim);
         std::vector<std::size_t> ids;
         std::vector<fs::path> csvs;
@@ -181,7 +180,7 @@ int main(int argc, char** argv) {
             for (std::size_t m = 0; m < resp.size(); ++m)
               how.responses.emplace_back("response_" + resp_names[m], resp[m].get());
             report = cli::run_distributed(o, sc, sim, leg_factory(sc, legs, *sim, damping, config),
-                                          plan, rec, run, start, how, jacket_boundaries);
+                                          plan, rec, run, start, how, boundaries_of(*sim));
             for (auto& r : resp) r->close();
           } else {
             throw cli::UsageError("--damping: not under mpirun yet");
