@@ -231,8 +231,10 @@ TEST_CASE("the plot runs without a shell, interrupted writes leave no temporarie
   CHECK(!fs::exists(out / "summary.json.tmp123456"));
 }
 
+// [heavy]: ~50 s under the sanitizers (two runs of the README's sketch); its library paths run in
+// the cheaper example tests there
 TEST_CASE("quickstart, which has no state to restart, prints the same on 1 and 2 threads",
-          "[regression][examples][restart]") {
+          "[regression][examples][restart][heavy]") {
   if (!have_bin_dir) {
     WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
     return;
