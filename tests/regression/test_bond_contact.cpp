@@ -81,6 +81,42 @@ TEST_CASE("energy ledger across a break: driven work = strain energy released + 
   CHECK(crack + 0.5 * 1e-6 * (-F * 0.01) == Approx(e.released_by_breaks).epsilon(1e-9));
 }
 
+TEST_CASE("energy ledger across a break in compression: the contact the pair forms keeps its share",
+          "[regression][bond][energy]") {
+  // Sphere 1 is driven into sphere 0 and across it: the bond is compressed and sheared until it
+  // breaks in shear with the spheres still overlapping, and the pair's contact acts at once
+  // with 1/2 K_n delta^2 stored. That energy never left the books (the bond held it a step
+  // earlier), so the break releases the bond's energy less it; booking the whole bond energy
+  // as released created it a second time (here ~9 % of the work in).
+  auto sim = pair_sim();
+  sim.particles().set_fixed(0);
+  sim.particles().set_driven(1, {-0.002, 0.01, 0});
+  sim.options().track_energy = true;
+  sim.initialize();
+  while (sim.cracks().size() == 0 && sim.time() < 1) sim.step(1e-6);
+  REQUIRE(sim.cracks().size() == 1);
+  const auto& c = sim.cracks().events()[0];
+  REQUIRE(c.mode == BreakMode::shear);
+  const double delta = 2 * R - (sim.particles().x.col(1) - sim.particles().x.col(0)).norm();
+  REQUIRE(delta > 0);
+  const double born = 0.5 * KN * delta * delta;  // the contact's normal spring at the break
+  REQUIRE(born > 0.05 * c.energy);               // a share the books would notice
+  const auto e1 = sim.energy();
+  // the crack log keeps the bond's own energy; the ledger books it less the contact's, and the
+  // half step of the withdrawn load (as above: its power at the driven sphere's speed, O(dt))
+  INFO("crack energy " << c.energy << " J, contact born with " << born << " J, released "
+                       << e1.released_by_breaks << " J");
+  CHECK(e1.released_by_breaks == Approx(c.energy - born).epsilon(2e-3));
+  sim.run(200, 1e-6);  // the contact acts, with friction: the sphere slides on across
+  CHECK(sim.active_contacts() == 1);
+  const auto e = sim.energy();
+  INFO("work in " << e.work_in() << " J, total " << e.total() << " J");
+  // the trapezoidal boundary work and the integrator agree to O(dt^2) per step: 1e-3 of the
+  // work in is ~50 x the drift of the closed unbroken pair and ~1/90 of the error the double
+  // count made
+  CHECK(std::abs(e.total()) < 1e-3 * e.work_in());
+}
+
 TEST_CASE(
     "viscous damping decays a free sphere's speed as exp(-c t), local damping removes a fraction",
     "[regression][damping]") {

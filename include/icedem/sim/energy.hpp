@@ -14,13 +14,14 @@ struct EnergyLedger {
   double structure_kinetic = 0;  ///< compliant mounts: 1/2 m |v|^2 of the moving structures
   double structure_elastic = 0;  ///< compliant mounts: 1/2 k u^2 of their springs
   // running sums since the start
-  double work_driven = 0;           ///< by velocity-driven particles
-  double work_structures = 0;       ///< by moving structures
-  double work_body = 0;             ///< by non-conservative body forces (drag)
-  double dissipated_damping = 0;    ///< numerical damping (local / viscous)
-  double dissipated_viscous = 0;    ///< contact dashpots
-  double dissipated_friction = 0;   ///< Coulomb slip
-  double released_by_breaks = 0;    ///< strain energy held by bonds when they broke
+  double work_driven = 0;          ///< by velocity-driven particles
+  double work_structures = 0;      ///< by moving structures
+  double work_body = 0;            ///< by non-conservative body forces (drag)
+  double dissipated_damping = 0;   ///< numerical damping (local / viscous)
+  double dissipated_viscous = 0;   ///< contact dashpots
+  double dissipated_friction = 0;  ///< Coulomb slip
+  double released_by_breaks =
+      0;  ///< bonds' strain energy at their breaks, less their new contacts'
   double dissipated_structure = 0;  ///< the dashpots of compliant mounts
   /// Energy brought in by particles added between steps, less that carried out by particles
   /// removed (an inflow or outflow boundary: Simulation::add_particles, remove_particles):

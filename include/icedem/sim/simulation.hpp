@@ -458,9 +458,15 @@ class Simulation {
     if constexpr (bonded) {
       const std::size_t before = cracks_.size();
       bonds_.commit_breaks(bond_, p_, dt, time_, step_, cracks_, ledger_,
-                           [&](index_t a, index_t b) {
-                             if constexpr (contacts_on) contacts_.broke(a, b);
+                           [&](index_t a, index_t b) -> double {
+                             if constexpr (contacts_on) {
+                               contacts_.broke(a, b);
+                               // a contact beside the bond already held its energy
+                               if (!keep_compression())
+                                 return detail::ContactStage<S>::born_elastic(contact_, p_, a, b);
+                             }
                              (void)a, (void)b;
+                             return 0.0;
                            });
       if (cracks_.size() != before) body_topology();
     }

@@ -261,7 +261,11 @@ class BondStage {
 
   /// Applies the breaks compute() marked, in bond order: a crack-log entry each (the model
   /// says how it failed and what it held), the ledger, the bond's loads released; broke(a, b)
-  /// is told each pair (it becomes a contact candidate).
+  /// is told each pair (it becomes a contact candidate) and returns the elastic energy that
+  /// pair's contact holds at once (a pair broken in compression overlaps): the ledger books the
+  /// break's release net of it, since that energy stays stored (in the contact) instead of
+  /// leaving the books, and counting it twice made a break in compression create energy (on
+  /// fcc sheets, half their breaks in shear, ~1 % of the turnover).
   ///
   /// A model with withdraw() has the broken bond's loads taken off the particles (the break acts
   /// in this step). Velocity Verlet books a load's work over a step by the trapezoid rule, half
@@ -285,7 +289,7 @@ class BondStage {
                   br.ratio, br.energy});
       double released = br.energy;
       store.intact[static_cast<std::size_t>(k)] = 0;
-      broke(a, b);
+      released -= static_cast<double>(broke(a, b));
       // the break acts in this step: its loads come off the particles before the last kick
       if constexpr (requires { model.withdraw(store, p, k); })
         released += 0.5 * static_cast<double>(dt) * model.withdraw(store, p, k);

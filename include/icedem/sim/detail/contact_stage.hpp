@@ -166,6 +166,24 @@ class ContactStage {
   /// history of its own, from zero). A pair out of reach costs a distance check until the next
   /// rebuild.
   void broke(index_t a, index_t b) { broken.push_back({a, b, find(nl, a, b)}); }
+  /// Elastic energy of the contact a pair (i, j) forms at its present overlap, from rest and
+  /// without tangential history (0 apart): what a pair whose bond broke in compression holds
+  /// the moment its contact first acts.
+  template <class Law>
+  [[nodiscard]] static double born_elastic(const Law& law, const ParticleStore<S>& p, index_t i,
+                                           index_t j) {
+    const Vec3<S> d = p.x.col(j) - p.x.col(i);
+    const S rsum = p.radius[i] + p.radius[j];
+    const S d2 = dot3(d, d);
+    if (d2 >= rsum * rsum) return 0.0;
+    const S L = std::sqrt(d2);
+    const S im = p.inv_mass[i] + p.inv_mass[j];
+    const S meff = im > S(0) ? S(1) / im : p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    Vec3<S> h = Vec3<S>::Zero();
+    const ContactForce<S> cf = law(rsum - L, S(0), Vec3<S>(d / L), Vec3<S>::Zero(), meff,
+                                   p.radius[i] * p.radius[j] / rsum, S(0), h);
+    return static_cast<double>(cf.elastic);
+  }
 
   /// Every active contact's loads, colour by colour, then the broken pairs in break order
   /// (by_pair: into the per-entry buffer, then summed per particle, compute_by_pair).
