@@ -64,13 +64,15 @@ function(icedem_discover_tests tgt category)
     TEST_PREFIX "slow:"
     EXTRA_ARGS --warn NoTests
     TEST_LIST ${tgt}_SLOW_TESTS)
+  # (COST: the heavy tests start first, so that a minute-long one runs beside the many short
+  # ones instead of alone at the end of a fresh clone's run, which has no timings yet)
   set(_labels_file "${CMAKE_CURRENT_BINARY_DIR}/${tgt}_labels.cmake")
   file(WRITE "${_labels_file}"
     "if(${tgt}_FAST_TESTS)\n"
     "  set_tests_properties(\${${tgt}_FAST_TESTS} PROPERTIES LABELS \"${category}\")\n"
     "endif()\n"
     "if(${tgt}_HEAVY_TESTS)\n"
-    "  set_tests_properties(\${${tgt}_HEAVY_TESTS} PROPERTIES LABELS \"${category};heavy\")\n"
+    "  set_tests_properties(\${${tgt}_HEAVY_TESTS} PROPERTIES LABELS \"${category};heavy\" COST 100)\n"
     "endif()\n"
     "if(${tgt}_SLOW_TESTS)\n"
     "  set_tests_properties(\${${tgt}_SLOW_TESTS} PROPERTIES LABELS \"${category};slow\")\n"
@@ -252,7 +254,9 @@ foreach(src IN LISTS _compile_fail)
            COMMAND "${CMAKE_COMMAND}" -D "SOURCE=${src}" -D "CXX=${CMAKE_CXX_COMPILER}"
                    -D "INCLUDE=${PROJECT_SOURCE_DIR}/include" -D "EIGEN=${_eigen_inc}"
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check_compile_fail.cmake")
-  set_tests_properties(compile_fail.${_name} PROPERTIES LABELS "unit" TIMEOUT 300)
+  # (label compile_fail: left out of the asan workflow, where it would only re-run the
+  # compiler's verdict with the sanitizer flags, ~35 s)
+  set_tests_properties(compile_fail.${_name} PROPERTIES LABELS "unit;compile_fail" TIMEOUT 300)
 endforeach()
 
 # ---------------------------------------------------------------------------
@@ -270,4 +274,5 @@ add_test(NAME package.find_package_consumer
            -D "USE_OPENMP=${ICEDEM_USE_OPENMP}"
            -D "EXPECTED_VERSION=${PROJECT_VERSION}"
            -P "${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake")
-set_tests_properties(package.find_package_consumer PROPERTIES LABELS "package" TIMEOUT 600)
+set_tests_properties(package.find_package_consumer PROPERTIES LABELS "package" TIMEOUT 600
+  COST 100)

@@ -119,6 +119,53 @@ TEST_CASE("cone_ice --inflow: ice enters upstream and leaves downstream, and res
   CHECK(jb.at("energy_carried_in_j") == ja.at("energy_carried_in_j"));
 }
 
+// The published physics, guarded: the converged scene of docs/cone.md (the fcc sheet of its own
+// calibration, d = 0.1 m, 8.25 m = 3 L_c wide, open boundaries, t_c / 10, strength scatter
+// 10 %) cut at 1.5 s. With --inflow the sheet does not depend on --duration, so this run is the
+// first 1.5 s of a converged run step for step (checked: seed 1's loads.csv equals the first
+// 1497 rows of the 5 s study run's). Its mean and maximum F_x over [0.625 s, 1.5 s] are one more
+// draw of what the ten converged runs give over that window (docs/cone/dt/fcc_d0.1, seeds 1-5 at
+// t_c / 10 and t_c / 20, which agree within their intervals): mean 1888 N (sd 100 N), maximum
+// 26 424 N (sd 1924 N). The bounds are the 99 % prediction intervals for one new run,
+// m +- t_{0.995, 9} s sqrt(1 + 1/10) (examples/cone_ice/window_bounds.py, its table
+// docs/cone/reference/window_1.5s.csv). A change that only perturbs the trajectory (another
+// draw) fails it with ~1 % probability; a change of the physics that moves the window's load
+// by more than ~3.4 of its seed-to-seed deviations (18 % of the mean, 25 % of the maximum)
+// fails it. Seed 6 is not among the ten (out of sample). One thread (~95 s): it runs beside the
+// short tests on the other core (label heavy, COST).
+TEST_CASE("cone_ice: the converged scene's first 1.5 s inside the converged study's bounds",
+          "[regression][examples][heavy]") {
+  if (!have_bin_dir) {
+    WARN("ICEDEM_BIN_DIR is not defined: the example binaries cannot be found");
+    return;
+  }
+  const fs::path a = work_dir() / "reduced";
+  fs::remove_all(a);
+  const auto j = check_summary(
+      run({"--packing", "fcc", "--particle-diameter", "0.1", "--inflow", "--sheet-width", "8.25",
+           "--duration", "1.5", "--strength-cov", "0.1", "--seed", "6", "--threads", "1",
+           "--no-plot", "--quiet", "--out", a.string()},
+          "reduced"),
+      a, {"mean_force_x_n", "peak_force_x_n", "statistics_from_s", "params_file"});
+  const double mean = std::stod(j.at("mean_force_x_n")), peak = std::stod(j.at("peak_force_x_n"));
+  INFO("mean F_x " << mean << " N, max F_x " << peak << " N, ledger error "
+                   << j.at("energy_balance_error") << ", fastest " << j.at("max_speed_over_drift")
+                   << " v");
+  CHECK(j.at("params_file").find("/fcc_h0.2_d0.1/params.json") != std::string::npos);
+  // the window the bounds were taken over: 2 h of travel after the first contact
+  CHECK(std::stod(j.at("statistics_from_s")) == Approx(0.625).epsilon(1e-9));
+  CHECK(mean >= 1547.8);
+  CHECK(mean <= 2228.6);
+  CHECK(peak >= 19864.1);
+  CHECK(peak <= 32983.3);
+  // the scene's numerics: the ledger closes to 1 % of the turnover (what is left is the
+  // integrator's error of 10-step contacts: 0.7 % at t_c / 10, 0.1 % at t_c / 20 on a 3 m
+  // sheet), nothing is flung off (< 10 v), the shortest contact spans >= 10 steps
+  CHECK(std::stod(j.at("energy_balance_error")) <= 0.01);
+  CHECK(std::stod(j.at("max_speed_over_drift")) <= 10);
+  CHECK(std::stod(j.at("timestep_over_contact_time")) <= 0.1 * (1 + 1e-12));
+}
+
 TEST_CASE("cone_ice --seeds: one run per seed, the ensemble's loads with 95 % intervals",
           "[regression][examples]") {
   if (!have_bin_dir) {
