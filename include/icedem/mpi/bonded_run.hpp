@@ -21,7 +21,8 @@
 // act per particle (or read the particle's own bonds), velocity Verlet; the crack log and the
 // energy ledger of the whole run; compliant mounts (the structures' loads are summed over the
 // ranks inside the step, before the mounts take them: Simulation::set_before_settle; every rank
-// integrates the same mount). Not yet: particles added or removed during the run (inflow).
+// integrates the same mount); particles added or removed between steps (open boundaries:
+// reshape, the whole run through rank 0).
 //
 // Needs MPI (link icedem::mpi). Collective: every rank constructs it and calls run() and
 // state_hash() alike.
@@ -34,11 +35,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "../sim/energy.hpp"
 #include "../sim/options.hpp"
+#include "assembly.hpp"
 #include "balance.hpp"
 #include "bonds.hpp"
 #include "carried.hpp"
@@ -82,17 +85,10 @@ class BondedRun {
                                                     std::int64_t rebuild_every, MPI_Comm comm) {
     Sim whole = make(ParticleStore<S>{});
     whole.load_checkpoint(path);
-    const std::string& pay = whole.restored_payload();
-    const std::string key = "BondedRun steps ";
-    const std::size_t eol = pay.find('\n');
-    if (pay.rfind(key, 0) != 0 || eol == std::string::npos)
-      throw FormatError(path.string() + ": not a BondedRun checkpoint (its payload begins '" +
-                        pay.substr(0, std::min<std::size_t>(pay.size(), 40)) + "')");
-    (void)std::stoll(pay.substr(key.size(), eol - key.size()));  // the clock is the checkpoint's
+    std::string restored = detail::caller_payload(whole.restored_payload(), path.string());
     const auto& p = whole.particles();
-    const int me = rank_of(comm);
     if (!d) d = domain::Decomposition::rcb(p.x.template cast<double>(), size_of(comm));
-    auto share = share_of(p, whole.bonds(), *d, me);
+    auto share = share_of(p, whole.bonds(), *d, rank_of(comm));
     // every rank reads every history; each keeps those of its particles at the assembly
     std::vector<detail::Carried<S>> carried;
     std::vector<detail::StructureState<S>> states;
@@ -102,11 +98,8 @@ class BondedRun {
         new BondedRun(std::move(share.particles), std::move(share.bonds), std::move(make),
                       std::move(*d), halo, needs, rebuild_every, comm, true, std::move(carried),
                       std::move(states), whole.time(), whole.steps(), whole.mounts()));
-    r->restored_ = pay.substr(eol + 1);
-    if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
-      for (const auto& e : whole.cracks().events()) r->cracks_.push_back(detail::record(e));
-      r->base_ = running(whole.energy());
-    }
+    r->restored_ = std::move(restored);
+    r->keep_books(whole);
     return r;
   }
 
@@ -188,8 +181,7 @@ class BondedRun {
     check(MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, comm_), "MPI_Bcast");
     Sim w = make_(ParticleStore<S>{});
     w.restore_checkpoint(std::move(bytes), "BondedRun::reshape");
-    const int me = rank_of(comm_);
-    auto share = share_of(w.particles(), w.bonds(), d_, me);
+    auto share = share_of(w.particles(), w.bonds(), d_, rank_of(comm_));
     owned_ = std::move(share.particles);
     bonds_ = std::move(share.bonds);
     parked_ = {};
@@ -199,14 +191,9 @@ class BondedRun {
     mounts_ = w.mounts();
     time_ = w.time();
     steps_ = w.steps();
-    cracks_.clear();
     builds_ += sim_->rebuilds();
     sim_.reset();  // its running sums are in w's ledger
-    base_ = EnergyLedger{};
-    if (me == 0) {  // the events and the ledger's sums so far: rank 0 keeps them
-      for (const auto& e : w.cracks().events()) cracks_.push_back(detail::record(e));
-      base_ = running(w.energy());
-    }
+    keep_books(w);
     assemble(false);
     return count;
   }
@@ -304,10 +291,7 @@ class BondedRun {
   [[nodiscard]] double time() const { return sim_->time(); }
   /// The intact bonds of the whole run. Collective.
   [[nodiscard]] long long count_intact() const {
-    const auto& st = sim_->bonds();
-    long long mine = 0, all = 0;
-    for (index_t k = 0; k < st.size(); ++k)
-      mine += held_[static_cast<std::size_t>(k)] && st.intact[static_cast<std::size_t>(k)];
+    long long mine = detail::held_intact(sim_->bonds(), held_), all = 0;
     check(MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
     return all;
   }
@@ -373,12 +357,7 @@ class BondedRun {
         time_(time) {
     steps_ = steps;
     domain::check_halo(halo, needs);
-    if (rebuild_every < 1)
-      throw InputError("BondedRun: rebuild_every = " + std::to_string(rebuild_every) +
-                       ", must be >= 1");
-    if (d_.ranks() != size_of(comm))
-      throw InputError("BondedRun: the decomposition has " + std::to_string(d_.ranks()) +
-                       " sub-domains for " + std::to_string(size_of(comm)) + " ranks");
+    detail::check_run(rebuild_every, d_.ranks(), size_of(comm));
     // the Verlet skin where the factory leaves it to the radius (0.2 r_max): of the whole run's
     // largest sphere, the same on every rank
     double r = 0, rmax = 0;
@@ -387,6 +366,16 @@ class BondedRun {
     skin_ = 0.2 * rmax;
     rebuild_t_ += mpi::migrate(owned_, d_, comm_);  // to their owners, with whom the bonds are
     assemble(!loads_carried);
+  }
+
+  /// The events and the ledger's running sums of a whole run w (a restart, a reshape): rank 0
+  /// keeps them, the other ranks start from none.
+  void keep_books(const Sim& w) {
+    cracks_.clear();
+    base_ = EnergyLedger{};
+    if (rank_of(comm_) != 0) return;
+    for (const auto& e : w.cracks().events()) cracks_.push_back(detail::record(e));
+    base_ = running(w.energy());
   }
 
   /// The owned particles, the held bonds, the histories to carry and the structures' state back
@@ -400,34 +389,13 @@ class BondedRun {
           moved,
           double((p.x.col(owned_at_[k]) - x_assembled_.col(static_cast<Eigen::Index>(k))).norm()));
     check(MPI_Allreduce(&moved, &most, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
-    if (!(2 * most <= cover_))
-      throw InputError("BondedRun: a particle moved " + domain::detail::g6(most) +
-                       " m between two migrations; the halo (" + domain::detail::g6(halo_w_) +
-                       " m) covers the longer of the longest bond and the contact range + twice "
-                       "that motion, so at most " +
-                       domain::detail::g6(0.5 * cover_) +
-                       " m: migrate more often (rebuild_every) or widen the halo");
+    detail::check_motion(most, cover_, halo_w_);
     ParticleStore<S> o = p;
     field::select(o, owned_at_, static_cast<std::size_t>(p.size()));
     o.set_next_id(owned_.next_id());
     owned_ = std::move(o);
-    const auto& st = sim_->bonds();
-    std::vector<index_t> keep;
-    for (index_t k = 0; k < st.size(); ++k)
-      if (held_[static_cast<std::size_t>(k)]) keep.push_back(k);
-    RankBonds<BS> b;
-    b.store = st;
-    field::select(b.store, keep, static_cast<std::size_t>(st.size()));
-    for (const index_t k : keep) {
-      const auto ku = static_cast<std::size_t>(k);
-      b.ga.push_back(p.id[static_cast<std::size_t>(st.a[ku])]);
-      b.gb.push_back(p.id[static_cast<std::size_t>(st.b[ku])]);
-    }
-    field::append(b.store, parked_.store, static_cast<std::size_t>(b.size()),
-                  static_cast<std::size_t>(parked_.size()));
-    b.ga.insert(b.ga.end(), parked_.ga.begin(), parked_.ga.end());
-    b.gb.insert(b.gb.end(), parked_.gb.begin(), parked_.gb.end());
-    bonds_ = std::move(b);  // parked_ stays until the next assembly sets it aside anew
+    // parked_ stays until the next assembly sets it aside anew
+    bonds_ = detail::held_bonds(sim_->bonds(), held_, p, parked_);
     time_ = sim_->time();
     // the histories, with where their spheres are (their owners at the assembly receive them)
     everywhere_ = false;
@@ -449,71 +417,24 @@ class BondedRun {
     }
     rebuild_t_ += halo_.build(owned_, d_, halo_w_, comm_, Sim::contacts_on);
     const auto& gh = halo_.ghosts;
-    // broken bonds are inert (their loads released, never updated again, no topology reads
-    // them): they stay aside on the rank that holds them, and only the intact ones enter its
-    // Simulation (a broken bond's ends may have drifted any distance apart)
-    {
-      std::vector<index_t> live, dead;
-      for (index_t k = 0; k < bonds_.size(); ++k)
-        (bonds_.store.intact[static_cast<std::size_t>(k)] ? live : dead).push_back(k);
-      parked_ = detail::subset(bonds_, dead);
-      bonds_ = detail::subset(bonds_, live);
-    }
+    // only the intact bonds enter the rank's Simulation; the broken ones stay aside here
+    std::tie(bonds_, parked_) = detail::split_broken(bonds_);
     // copies: a held bond whose higher-id end is a ghost here goes to that ghost's owner
-    const int n = size_of(comm_);
-    std::vector<std::vector<index_t>> to(static_cast<std::size_t>(n));
-    for (index_t k = 0; k < bonds_.size(); ++k) {
-      const id_t b = bonds_.gb[static_cast<std::size_t>(k)];
-      if (detail::find_id(owned_, b) >= 0) continue;
-      const index_t g = detail::find_id(gh, b);
-      if (g < 0) continue;  // resolve() below names it
-      to[static_cast<std::size_t>(d_.owner(detail::position(gh, g)))].push_back(k);
-    }
     RankBonds<BS> local = bonds_;
     held_.assign(static_cast<std::size_t>(bonds_.size()), 1);
-    rebuild_t_ += copies(to, local);
-    // the particles: owned and ghosts merged in id order (a ghost keeps its mass, is not
-    // integrated and books nothing in the ledger: Motion::ghost; its owner's state overwrites
-    // it after every drift)
-    ParticleStore<S> p = owned_;
-    owned_at_.assign(static_cast<std::size_t>(owned_.size()), 0);
-    ghost_at_.assign(static_cast<std::size_t>(gh.size()), 0);
-    {
-      field::append(p, gh, static_cast<std::size_t>(owned_.size()),
-                    static_cast<std::size_t>(gh.size()));
-      const auto perm = detail::id_order(p);
-      p.permute(perm);
-      for (std::size_t k = 0; k < perm.size(); ++k) {
-        const auto was = static_cast<std::size_t>(perm[k]);
-        if (was < owned_at_.size())
-          owned_at_[was] = static_cast<index_t>(k);
-        else
-          ghost_at_[was - owned_at_.size()] = static_cast<index_t>(k);
-      }
-    }
+    rebuild_t_ += copies(detail::copy_routes(bonds_, owned_, gh, d_), local);
+    // the particles: owned and ghosts merged in id order (a ghost keeps its mass)
+    ParticleStore<S> p = detail::merge_in_id_order(owned_, gh, owned_at_, ghost_at_);
     is_owned_.assign(static_cast<std::size_t>(p.size()), 0);
     x_assembled_.resize(3, static_cast<Eigen::Index>(owned_at_.size()));
-    for (const index_t g : ghost_at_) p.set_ghost(g);
     for (std::size_t k = 0; k < owned_at_.size(); ++k) {
       is_owned_[static_cast<std::size_t>(owned_at_[k])] = 1;
       x_assembled_.col(static_cast<Eigen::Index>(k)) = p.x.col(owned_at_[k]);
     }
     // the bonds: held and copies in (ga, gb) order, ends resolved to local indices
     detail::sort_bonds_with(local, held_);
-    std::string error;
-    for (index_t k = 0; k < local.size() && error.empty(); ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      const index_t i = detail::find_id(p, local.ga[ku]), j = detail::find_id(p, local.gb[ku]);
-      if (i < 0 || j < 0)
-        error = "BondedRun: bond (" + std::to_string(local.ga[ku]) + ", " +
-                std::to_string(local.gb[ku]) + "): particle " +
-                std::to_string(i < 0 ? local.ga[ku] : local.gb[ku]) +
-                " is neither owned nor a ghost here; the halo (" + domain::detail::g6(halo_w_) +
-                " m) must cover the longest bond + the contact range + the skin";
-      else
-        local.store.a[ku] = i, local.store.b[ku] = j;
-    }
-    agree_or_throw(error, comm_);  // every rank stops, not only the one that found it
+    // every rank stops, not only the one that found a missing end
+    agree_or_throw(detail::resolve_ends(local, p, halo_w_), comm_);
     if (sim_) builds_ += sim_->rebuilds(), base_ = add_running(base_, sim_->energy());
     ++assemblies_;
     sim_ = std::make_unique<Sim>(make_(std::move(p)));
@@ -552,14 +473,7 @@ class BondedRun {
     if (everywhere_) {
       mine = std::move(carried_);
     } else {
-      std::vector<std::vector<detail::Carried<S>>> out(static_cast<std::size_t>(n));
-      for (const auto& c : carried_) {
-        const int ra = d_.owner(Vec3<double>(c.xa[0], c.xa[1], c.xa[2]));
-        const int rb = d_.owner(Vec3<double>(c.xb[0], c.xb[1], c.xb[2]));
-        out[static_cast<std::size_t>(ra)].push_back(c);
-        if (rb != ra) out[static_cast<std::size_t>(rb)].push_back(c);
-      }
-      mine = exchange_items(out, rebuild_t_, comm_);
+      mine = exchange_items(detail::route_histories(carried_, d_), rebuild_t_, comm_);
     }
     carried_.clear();
     everywhere_ = false;
